@@ -1,0 +1,39 @@
+//! `bearing`: the offline command line. Each subcommand lives in `bearing_monitor::cli`.
+
+use bearing_monitor::cli;
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "bearing",
+    version,
+    about = "Bearing defect model and vibration diagnosis"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Kinematic fault frequencies (BPFI, BPFO, BSF, FTF) of a catalog bearing.
+    Faults(cli::faults::FaultsArgs),
+}
+
+fn main() -> std::process::ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
+    let result = match Cli::parse().command {
+        Command::Faults(args) => cli::faults::run(&args),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // One line with the whole context chain; no backtrace for a user's mistake.
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,4 @@
+//! The offline command line's subcommands: thin shells over the library.
+
+pub mod faults;
+pub mod plot;

@@ -1,0 +1,45 @@
+//! FFT plans, made once per (size, direction) and thread, then reused: the one place
+//! in the crate that talks to realfft / rustfft planners.
+
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+pub use rustfft::num_complex::Complex64;
+
+thread_local! {
+    static REAL: RefCell<RealFftPlanner<f64>> = RefCell::new(RealFftPlanner::new());
+    static COMPLEX: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+}
+
+/// Real-to-complex forward plan of length `n` (output has n/2 + 1 bins).
+pub fn real_forward(n: usize) -> Arc<dyn RealToComplex<f64>> {
+    REAL.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
+/// Complex-to-real inverse plan of length `n` (unnormalised).
+pub fn real_inverse(n: usize) -> Arc<dyn ComplexToReal<f64>> {
+    REAL.with(|p| p.borrow_mut().plan_fft_inverse(n))
+}
+
+/// Complex forward plan of length `n`.
+pub fn complex_forward(n: usize) -> Arc<dyn Fft<f64>> {
+    COMPLEX.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
+/// Complex inverse plan of length `n` (unnormalised).
+pub fn complex_inverse(n: usize) -> Arc<dyn Fft<f64>> {
+    COMPLEX.with(|p| p.borrow_mut().plan_fft_inverse(n))
+}
+
+/// Forward real FFT of `input` (copied; the caller's slice is untouched).
+pub fn rfft(input: &[f64]) -> Vec<Complex<f64>> {
+    let plan = real_forward(input.len());
+    let mut buf = input.to_vec();
+    let mut out = plan.make_output_vec();
+    plan.process(&mut buf, &mut out)
+        .expect("buffer sizes come from the plan");
+    out
+}

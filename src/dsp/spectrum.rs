@@ -1,0 +1,131 @@
+//! Amplitude spectra with window correction.
+
+use super::{check_signal, fft, DspError};
+use serde::Serialize;
+
+/// Data window applied before an FFT.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Window {
+    Rectangular,
+    Hann,
+}
+
+impl Window {
+    /// The `n` window coefficients (periodic form, as for spectral analysis).
+    pub fn coefficients(self, n: usize) -> Vec<f64> {
+        match self {
+            Window::Rectangular => vec![1.0; n],
+            Window::Hann => (0..n)
+                .map(|i| {
+                    let x = std::f64::consts::TAU * i as f64 / n as f64;
+                    0.5 - 0.5 * x.cos()
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A single-sided spectrum on a uniform frequency axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Spectrum {
+    /// Frequency of bin 0 [Hz].
+    pub start_hz: f64,
+    /// Bin spacing [Hz].
+    pub step_hz: f64,
+    /// Values per bin (amplitude in signal units unless the producer says otherwise).
+    pub values: Vec<f64>,
+}
+
+impl Spectrum {
+    /// Frequency of bin `i` [Hz].
+    pub fn frequency(&self, i: usize) -> f64 {
+        self.start_hz + self.step_hz * i as f64
+    }
+
+    /// Nearest bin to `hz`, clamped to the axis.
+    pub fn bin(&self, hz: f64) -> usize {
+        let i = ((hz - self.start_hz) / self.step_hz).round();
+        (i.max(0.0) as usize).min(self.values.len().saturating_sub(1))
+    }
+
+    /// Bins whose frequency lies in [low_hz, high_hz] (may be empty).
+    pub fn bins_in(&self, low_hz: f64, high_hz: f64) -> std::ops::Range<usize> {
+        let lo = ((low_hz - self.start_hz) / self.step_hz).ceil().max(0.0) as usize;
+        let hi = (((high_hz - self.start_hz) / self.step_hz).floor() + 1.0).max(0.0) as usize;
+        lo.min(self.values.len())..hi.min(self.values.len())
+    }
+
+    /// Highest frequency on the axis [Hz].
+    pub fn max_hz(&self) -> f64 {
+        self.frequency(self.values.len().saturating_sub(1))
+    }
+}
+
+/// Amplitude-correct single-sided spectrum of one block: a sinusoid of amplitude A at a
+/// bin centre reads A (the window's coherent gain is divided out). The mean is kept.
+pub fn amplitude_spectrum(signal: &[f64], fs: f64, window: Window) -> Result<Spectrum, DspError> {
+    check_signal(signal, fs, 2)?;
+    let n = signal.len();
+    let w = window.coefficients(n);
+    let gain: f64 = w.iter().sum();
+    let windowed: Vec<f64> = signal.iter().zip(&w).map(|(x, w)| x * w).collect();
+    let bins = fft::rfft(&windowed);
+    let values = bins
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            // DC and (even n) Nyquist are not doubled.
+            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            c.norm() * if single { 1.0 } else { 2.0 } / gain
+        })
+        .collect();
+    Ok(Spectrum {
+        start_hz: 0.0,
+        step_hz: fs / n as f64,
+        values,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tone(n: usize, fs: f64, f: f64, a: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| a * (std::f64::consts::TAU * f * i as f64 / fs).sin())
+            .collect()
+    }
+
+    #[test]
+    fn bin_centred_tone_reads_its_amplitude() {
+        let fs = 1000.0;
+        for window in [Window::Rectangular, Window::Hann] {
+            let s = amplitude_spectrum(&tone(1000, fs, 50.0, 3.0), fs, window).unwrap();
+            assert!(
+                (s.values[50] - 3.0).abs() < 1e-9,
+                "{window:?}: {}",
+                s.values[50]
+            );
+            assert_eq!(s.step_hz, 1.0);
+        }
+    }
+
+    #[test]
+    fn bad_input_is_an_error() {
+        assert!(amplitude_spectrum(&[1.0, f64::NAN, 2.0], 10.0, Window::Hann).is_err());
+        assert!(amplitude_spectrum(&[1.0, 2.0], 0.0, Window::Hann).is_err());
+        assert!(amplitude_spectrum(&[1.0], 10.0, Window::Hann).is_err());
+    }
+
+    #[test]
+    fn bins_in_is_inclusive_and_clamped() {
+        let s = Spectrum {
+            start_hz: 0.0,
+            step_hz: 1.0,
+            values: vec![0.0; 11],
+        };
+        assert_eq!(s.bins_in(2.0, 4.0), 2..5);
+        assert_eq!(s.bins_in(2.5, 40.0), 3..11);
+        assert_eq!(s.bins_in(-5.0, -1.0), 0..0);
+    }
+}

@@ -1,0 +1,11 @@
+//! bearing_monitor: physics-based condition monitoring of rolling-element bearings.
+//!
+//! The functional core (no ROS, no async, no I/O): [`bearing`] (geometry, catalog,
+//! kinematics), [`model`] (the Lagrangian defect model and its integrators), [`dsp`]
+//! (spectra, envelope, kurtogram) and [`diagnosis`] (fault families, severity).
+//! The imperative shells are [`io`] (recording readers) and the binaries.
+//! See ARCHITECTURE.md for the codemap and the data flow.
+
+pub mod bearing;
+pub mod cli;
+pub mod dsp;
