@@ -1,0 +1,6 @@
+//! The monitor's pure core: per-channel windows and input checks. The ROS node
+//! (src/ros) feeds it messages; it decides what gets analysed. No I/O, no async.
+
+pub mod window;
+
+pub use window::{BatchRejected, Continuity, RollingWindow, WindowConfig};

@@ -1,0 +1,222 @@
+//! The rolling analysis window of one vibration channel.
+//!
+//! Batches arrive with the stamp of their first sample. The window checks that each
+//! batch continues the previous one (same rate, stamp where the last batch ended),
+//! keeps the newest `window` seconds and says when a hop's worth of new samples is in.
+//! Memory is bounded by the window length whatever arrives.
+
+use std::collections::VecDeque;
+use thiserror::Error;
+
+/// Window and hop lengths, in seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowConfig {
+    /// Length of the analysed block [s].
+    pub window_s: f64,
+    /// Time between two analyses [s].
+    pub hop_s: f64,
+    /// How far a batch stamp may sit from where the previous batch ended before it
+    /// counts as a gap (later) or as a duplicate / out-of-order batch (earlier) [s].
+    pub stamp_tolerance_s: f64,
+}
+
+impl Default for WindowConfig {
+    fn default() -> Self {
+        WindowConfig {
+            window_s: 1.0,
+            hop_s: 0.5,
+            stamp_tolerance_s: 2e-3,
+        }
+    }
+}
+
+/// Why a batch was not appended.
+#[derive(Debug, Error, PartialEq)]
+pub enum BatchRejected {
+    #[error("batch starts at {stamp_s:.6} s but the previous one ended at {expected_s:.6} s: duplicate or out of order, dropped")]
+    OutOfOrder { stamp_s: f64, expected_s: f64 },
+    #[error("sample rate must be finite and > 0 Hz, got {0}")]
+    BadRate(f64),
+    #[error("empty batch")]
+    Empty,
+}
+
+/// What appending a batch did besides adding samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Continuity {
+    /// The batch continued the stream.
+    Continuous,
+    /// First batch, or the window was empty.
+    Started,
+    /// A gap of this many seconds: the window restarted at this batch.
+    Gap(f64),
+    /// The sample rate changed from this value: the window restarted.
+    RateChanged(f64),
+}
+
+/// Rolling window of one channel.
+#[derive(Debug, Clone)]
+pub struct RollingWindow {
+    config: WindowConfig,
+    rate_hz: f64,
+    samples: VecDeque<f64>,
+    /// Stamp of the sample after the newest one [s].
+    next_stamp_s: Option<f64>,
+    since_hop: usize,
+}
+
+impl RollingWindow {
+    pub fn new(config: WindowConfig) -> Self {
+        RollingWindow {
+            config,
+            rate_hz: 0.0,
+            samples: VecDeque::new(),
+            next_stamp_s: None,
+            since_hop: 0,
+        }
+    }
+
+    /// Sample rate of the current stream [Hz] (0 before the first batch).
+    pub fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    fn window_len(&self) -> usize {
+        ((self.config.window_s * self.rate_hz).round() as usize).max(1)
+    }
+
+    fn hop_len(&self) -> usize {
+        ((self.config.hop_s * self.rate_hz).round() as usize).max(1)
+    }
+
+    /// Forget everything (e.g. after a sensor change).
+    pub fn reset(&mut self) {
+        self.samples.clear();
+        self.next_stamp_s = None;
+        self.since_hop = 0;
+    }
+
+    /// Append a batch whose first sample is at `stamp_s`, sampled at `rate_hz`. The
+    /// samples must already be validated (finite, in m/s^2).
+    pub fn push(
+        &mut self,
+        stamp_s: f64,
+        rate_hz: f64,
+        samples: &[f64],
+    ) -> Result<Continuity, BatchRejected> {
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(BatchRejected::BadRate(rate_hz));
+        }
+        if samples.is_empty() {
+            return Err(BatchRejected::Empty);
+        }
+        let tol = self.config.stamp_tolerance_s.max(1.5 / rate_hz);
+        let continuity = match self.next_stamp_s {
+            _ if self.samples.is_empty() => Continuity::Started,
+            _ if rate_hz != self.rate_hz => Continuity::RateChanged(self.rate_hz),
+            Some(expected) if stamp_s < expected - tol => {
+                return Err(BatchRejected::OutOfOrder {
+                    stamp_s,
+                    expected_s: expected,
+                })
+            }
+            Some(expected) if stamp_s > expected + tol => Continuity::Gap(stamp_s - expected),
+            _ => Continuity::Continuous,
+        };
+        if continuity != Continuity::Continuous {
+            self.reset();
+        }
+        self.rate_hz = rate_hz;
+        let cap = self.window_len();
+        let keep = samples.len().min(cap);
+        let drop = (self.samples.len() + keep).saturating_sub(cap);
+        self.samples.drain(..drop);
+        self.samples.extend(&samples[samples.len() - keep..]);
+        self.since_hop += samples.len();
+        self.next_stamp_s = Some(stamp_s + samples.len() as f64 / rate_hz);
+        Ok(continuity)
+    }
+
+    /// The window's samples when a full window is in and at least one hop of new
+    /// samples arrived since the last call that returned some; then `None` until the
+    /// next hop. Returns the stamp of the window's last sample as well.
+    pub fn take_if_due(&mut self) -> Option<(f64, Vec<f64>)> {
+        let len = self.window_len();
+        if self.samples.len() < len || self.since_hop < self.hop_len() {
+            return None;
+        }
+        // A burst that brought several hops at once is analysed once: hops are shed, not queued.
+        self.since_hop = 0;
+        let end = self.next_stamp_s? - 1.0 / self.rate_hz;
+        Some((end, self.samples.iter().copied().collect()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cfg() -> WindowConfig {
+        WindowConfig {
+            window_s: 1.0,
+            hop_s: 0.5,
+            stamp_tolerance_s: 1e-3,
+        }
+    }
+
+    #[test]
+    fn continuous_batches_fill_then_hop() {
+        let mut w = RollingWindow::new(cfg());
+        let batch = vec![1.0; 100];
+        assert_eq!(w.push(0.0, 1000.0, &batch), Ok(Continuity::Started));
+        let mut taken = 0;
+        for i in 1..30 {
+            assert_eq!(
+                w.push(i as f64 * 0.1, 1000.0, &batch),
+                Ok(Continuity::Continuous)
+            );
+            if let Some((_, s)) = w.take_if_due() {
+                assert_eq!(s.len(), 1000);
+                taken += 1;
+            }
+        }
+        // 3 s of data: first window full at 1 s, then a hop every 0.5 s.
+        assert_eq!(taken, 5);
+    }
+
+    #[test]
+    fn gaps_rate_changes_and_duplicates() {
+        let mut w = RollingWindow::new(cfg());
+        w.push(0.0, 1000.0, &[0.0; 100]).unwrap();
+        assert!(matches!(
+            w.push(0.05, 1000.0, &[0.0; 100]),
+            Err(BatchRejected::OutOfOrder { .. })
+        ));
+        assert!(matches!(
+            w.push(0.1, 1000.0, &[0.0; 100]),
+            Ok(Continuity::Continuous)
+        ));
+        match w.push(0.5, 1000.0, &[0.0; 100]) {
+            Ok(Continuity::Gap(g)) => assert!((g - 0.3).abs() < 1e-9),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(
+            w.push(0.6, 2000.0, &[0.0; 100]),
+            Ok(Continuity::RateChanged(1000.0))
+        );
+        assert_eq!(w.push(0.65, 2000.0, &[]), Err(BatchRejected::Empty));
+        assert!(w.push(0.65, f64::NAN, &[1.0]).is_err());
+    }
+
+    #[test]
+    fn memory_is_bounded_by_the_window() {
+        let mut w = RollingWindow::new(cfg());
+        w.push(0.0, 1000.0, &vec![0.0; 50_000]).unwrap();
+        assert_eq!(w.samples.len(), 1000);
+        assert!(w.take_if_due().is_some());
+        assert!(
+            w.take_if_due().is_none(),
+            "a burst is analysed once, not queued"
+        );
+    }
+}
