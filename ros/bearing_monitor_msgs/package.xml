@@ -1,0 +1,26 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>bearing_monitor_msgs</name>
+  <version>0.1.0</version>
+  <description>Messages of the bearing_monitor condition-monitoring nodes: vibration
+    batches, shaft speed, fault severity and diagnostic spectra. The .msg files live in
+    the repository's top-level msg/ folder (the single source of truth; the Rust crate
+    generates its types from the same files).</description>
+  <maintainer email="bearing_monitor@example.invalid">bearing_monitor developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+
+  <depend>std_msgs</depend>
+  <depend>builtin_interfaces</depend>
+
+  <exec_depend>rosidl_default_runtime</exec_depend>
+
+  <member_of_group>rosidl_interface_packages</member_of_group>
+
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
