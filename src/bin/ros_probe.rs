@@ -1,0 +1,239 @@
+//! `ros_probe`: a prototype ROS 2 node that exercises the plumbing of `bearing_monitor::ros`
+//! (to be replaced by the real monitor and simulator nodes).
+//!
+//! It publishes a synthetic accelerometer tone as `vibration` (bearing_monitor_msgs/
+//! VibrationBatch, sensor-data QoS) and a status on `/diagnostics` (reliable), subscribes to
+//! `shaft_speed` (bearing_monitor_msgs/ShaftSpeed, sensor-data QoS) and reports the last
+//! speed in the diagnostics, and serves its parameters (`channel`, `unit`,
+//! `sample_rate_hz`, `batch_size`, `tone_hz`) over the parameter services; a bad value is
+//! refused with a reason.
+//!
+//!     launch-scripts/netns-run.sh target/debug/ros_probe --period-ms 100 --ros-args -r __ns:=/line1
+//!
+//! Prints one line per event on stdout (`ready`, `speed rpm=...`, `param name=...`).
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+use bearing_monitor::ros::args::parse_ros_args;
+use bearing_monitor::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use bearing_monitor::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
+use bearing_monitor::ros::messages::std_msgs::Header;
+use bearing_monitor::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
+use bearing_monitor::ros::node::{domain_id_from, NodeSetup};
+use bearing_monitor::ros::qos;
+use clap::Parser;
+use futures::StreamExt as _;
+use ros2_client::ParameterValue;
+
+#[derive(Parser, Debug)]
+#[command(name = "ros_probe", about = "Prototype ROS 2 node of bearing_monitor")]
+struct Cli {
+    /// Time between batches [ms].
+    #[arg(long, default_value_t = 100)]
+    period_ms: u64,
+    /// Stop after this many seconds (0: run until killed).
+    #[arg(long, default_value_t = 0.0)]
+    run_s: f64,
+}
+
+const UNITS: [&str; 2] = ["m/s^2", "g"];
+
+fn declared() -> Vec<(&'static str, ParameterValue)> {
+    vec![
+        ("channel", ParameterValue::String("de_accel".into())),
+        ("unit", ParameterValue::String("m/s^2".into())),
+        ("sample_rate_hz", ParameterValue::Double(12_000.0)),
+        ("batch_size", ParameterValue::Integer(1024)),
+        ("tone_hz", ParameterValue::Double(162.0)),
+    ]
+}
+
+/// Refuses values the node cannot work with; the reason goes back to the caller.
+fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
+    match (name, value) {
+        ("sample_rate_hz", ParameterValue::Double(r)) if !(r.is_finite() && *r > 0.0) => Err(
+            format!("sample_rate_hz must be a positive number of Hz, got {r}"),
+        ),
+        ("batch_size", ParameterValue::Integer(n)) if !(1..=16_384).contains(n) => {
+            Err(format!("batch_size must be 1..=16384 samples, got {n}"))
+        }
+        ("unit", ParameterValue::String(u)) if !UNITS.contains(&u.as_str()) => {
+            Err(format!("unit must be one of {UNITS:?}, got {u:?}"))
+        }
+        ("tone_hz", ParameterValue::Double(f)) if !(f.is_finite() && *f >= 0.0) => {
+            Err(format!("tone_hz must be >= 0 Hz, got {f}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The parameters as the publishing loop reads them.
+#[derive(Debug, Clone)]
+struct Settings {
+    channel: String,
+    unit: String,
+    sample_rate_hz: f64,
+    batch_size: usize,
+    tone_hz: f64,
+}
+
+impl Settings {
+    fn apply(&mut self, name: &str, value: &ParameterValue) {
+        match (name, value) {
+            ("channel", ParameterValue::String(s)) => self.channel.clone_from(s),
+            ("unit", ParameterValue::String(s)) => self.unit.clone_from(s),
+            ("sample_rate_hz", ParameterValue::Double(r)) => self.sample_rate_hz = *r,
+            ("batch_size", ParameterValue::Integer(n)) => {
+                self.batch_size = usize::try_from(*n).unwrap_or(1)
+            }
+            ("tone_hz", ParameterValue::Double(f)) => self.tone_hz = *f,
+            _ => {}
+        }
+    }
+}
+
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> anyhow::Result<()> {
+    let parsed = parse_ros_args(std::env::args().skip(1)).context("bad ROS arguments")?;
+    let cli = Cli::try_parse_from(
+        std::iter::once("ros_probe".to_string()).chain(parsed.program.clone()),
+    )?;
+    let ros = parsed.ros;
+    let domain_id = domain_id_from(std::env::var("ROS_DOMAIN_ID").ok().as_deref())?;
+    let declared = declared();
+    let setup = NodeSetup::resolve("ros_probe", &ros, domain_id, &declared, &validate)?;
+    for name in &setup.ignored_overrides {
+        eprintln!("warning: parameter override `{name}` ignored: not declared by this node");
+    }
+
+    let settings = Arc::new(Mutex::new(Settings {
+        channel: String::new(),
+        unit: String::new(),
+        sample_rate_hz: 1.0,
+        batch_size: 1,
+        tone_hz: 0.0,
+    }));
+    let on_set = {
+        let settings = Arc::clone(&settings);
+        Box::new(move |name: &str, value: &ParameterValue| {
+            if let Ok(mut s) = settings.lock() {
+                s.apply(name, value);
+            }
+            println!("param name={name} value={value:?}");
+            Ok(())
+        })
+    };
+    let started = Instant::now();
+    let (_context, mut node) = setup.create_node(Box::new(validate), on_set)?;
+
+    let vibration_topic = node.create_topic(
+        &setup.topic_name(&ros, "vibration")?,
+        VibrationBatch::type_name(),
+        &qos::sensor_data(),
+    )?;
+    let vibration = node.create_publisher::<VibrationBatch>(&vibration_topic, None)?;
+    let diagnostics_topic = node.create_topic(
+        &setup.topic_name(&ros, DIAGNOSTICS_TOPIC)?,
+        DiagnosticArray::type_name(),
+        &qos::diagnostics(),
+    )?;
+    let diagnostics = node.create_publisher::<DiagnosticArray>(&diagnostics_topic, None)?;
+    let speed_topic = node.create_topic(
+        &setup.topic_name(&ros, "shaft_speed")?,
+        ShaftSpeed::type_name(),
+        &qos::sensor_data(),
+    )?;
+    let speed = node.create_subscription::<ShaftSpeed>(&speed_topic, None)?;
+
+    let executor = smol::LocalExecutor::new();
+    executor.spawn(node.spinner()?.spin()).detach();
+    println!(
+        "ready node={} domain={} after_ms={}",
+        node.fully_qualified_name(),
+        node.domain_id(),
+        started.elapsed().as_millis()
+    );
+
+    let last_rpm: Arc<Mutex<Option<f64>>> = Arc::new(Mutex::new(None));
+    let receive = {
+        let last_rpm = Arc::clone(&last_rpm);
+        speed.async_stream().for_each(move |result| {
+            match result {
+                Ok((msg, _info)) => {
+                    println!("speed rpm={} frame={}", msg.rpm, msg.header.frame_id);
+                    if let Ok(mut r) = last_rpm.lock() {
+                        *r = Some(msg.rpm);
+                    }
+                }
+                Err(e) => eprintln!("warning: bad ShaftSpeed sample: {e:?}"),
+            }
+            futures::future::ready(())
+        })
+    };
+
+    let period = Duration::from_millis(cli.period_ms.max(1));
+    let publish = async {
+        let mut sequence: u64 = 0;
+        let mut phase_s = 0.0_f64;
+        loop {
+            let s = settings
+                .lock()
+                .map(|s| s.clone())
+                .map_err(|_| anyhow::anyhow!("settings lock poisoned"))?;
+            let stamp = node.time_now();
+            let dt = 1.0 / s.sample_rate_hz;
+            let samples: Vec<f32> = (0..s.batch_size)
+                .map(|k| {
+                    (2.0 * std::f64::consts::PI * s.tone_hz * (phase_s + k as f64 * dt)).sin()
+                        as f32
+                })
+                .collect();
+            phase_s += s.batch_size as f64 * dt;
+            let batch = VibrationBatch {
+                header: Header::new(stamp, &s.channel),
+                sample_rate: s.sample_rate_hz,
+                unit: s.unit.clone(),
+                samples,
+            };
+            if let Err(e) = vibration.publish(batch) {
+                eprintln!("warning: VibrationBatch not sent: {e:?}");
+            }
+            let rpm = last_rpm.lock().ok().and_then(|r| *r);
+            let status = DiagnosticStatus::new(
+                DiagnosticStatus::OK,
+                &format!("{}: {}", node.fully_qualified_name(), s.channel),
+                "probe running",
+                &s.channel,
+            )
+            .with_value("sequence", sequence)
+            .with_value(
+                "shaft_rpm",
+                rpm.map_or_else(|| "none".to_string(), |r| r.to_string()),
+            );
+            if let Err(e) =
+                diagnostics.publish(DiagnosticArray::new(Header::new(stamp, ""), vec![status]))
+            {
+                eprintln!("warning: DiagnosticArray not sent: {e:?}");
+            }
+            sequence += 1;
+            if cli.run_s > 0.0 && started.elapsed().as_secs_f64() >= cli.run_s {
+                return anyhow::Ok(());
+            }
+            smol::Timer::after(period).await;
+        }
+    };
+
+    executor.spawn(receive).detach();
+    smol::block_on(executor.run(publish))
+}

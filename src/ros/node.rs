@@ -1,0 +1,293 @@
+//! Creating a ROS 2 node the way rclcpp/rclpy users expect: ROS_DOMAIN_ID, the node's
+//! name and namespace from `-r __node:=` / `-r __ns:=`, declared parameters overridden by
+//! `--params-file` files and then `-p` (type-checked), a validator that can refuse a set
+//! with a reason, parameter services, and topic names after remapping.
+//!
+//! The node's spinner must then run (e.g. `executor.spawn(node.spinner()?.spin())`): without
+//! it there are no parameter services and no graph events.
+
+use std::collections::BTreeMap;
+
+use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, ParameterValue};
+
+use super::args::RosArgs;
+use super::params_file::{load_params_file, ParamsFileError};
+
+/// Why a node could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeSetupError {
+    /// ROS_DOMAIN_ID is not an integer in 0..=232.
+    #[error("ROS_DOMAIN_ID={0:?} is not a domain id (an integer 0..=232)")]
+    DomainId(String),
+    /// The process is not in a private network namespace and the user did not opt out.
+    #[error(
+        "refusing to open a DDS participant outside a private network namespace: run through \
+         launch-scripts/netns-run.sh, or set BEARING_NO_NETNS=1 to use the real network"
+    )]
+    NotIsolated,
+    /// A parameter file could not be used.
+    #[error(transparent)]
+    ParamsFile(#[from] ParamsFileError),
+    /// An override has another type than the declared default.
+    #[error("parameter `{name}`: declared as {declared:?}, override is {given:?}")]
+    ParameterType {
+        /// Parameter name.
+        name: String,
+        /// The declared default.
+        declared: ParameterValue,
+        /// The override.
+        given: ParameterValue,
+    },
+    /// The validator refused a value at start-up.
+    #[error("parameter `{name}` = {value:?} refused: {reason}")]
+    ParameterRefused {
+        /// Parameter name.
+        name: String,
+        /// The refused value.
+        value: ParameterValue,
+        /// The validator's reason.
+        reason: String,
+    },
+    /// A node or topic name is not valid.
+    #[error("invalid ROS name `{0}`")]
+    Name(String),
+    /// ros2-client refused to create the context or node.
+    #[error("cannot create the DDS participant or node: {0}")]
+    Create(String),
+}
+
+/// Environment variable that opts out of the private-namespace check (a user's own machine).
+pub const NO_NETNS_ENV: &str = "BEARING_NO_NETNS";
+/// Environment variable set by `launch-scripts/netns-run.sh` inside the namespace.
+pub const IN_NETNS_ENV: &str = "BEARING_IN_NETNS";
+
+/// Ok when DDS traffic is confined: inside `netns-run.sh` (BEARING_IN_NETNS=1), or when the
+/// user opted out with BEARING_NO_NETNS=1.
+pub fn check_network_isolation() -> Result<(), NodeSetupError> {
+    let set = |var: &str| std::env::var(var).is_ok_and(|v| v == "1");
+    if set(IN_NETNS_ENV) || set(NO_NETNS_ENV) {
+        Ok(())
+    } else {
+        Err(NodeSetupError::NotIsolated)
+    }
+}
+
+/// The DDS domain from the value of ROS_DOMAIN_ID (unset or empty: 0, as in rcl).
+pub fn domain_id_from(value: Option<&str>) -> Result<u16, NodeSetupError> {
+    match value.map(str::trim) {
+        None | Some("") => Ok(0),
+        Some(text) => text
+            .parse::<u16>()
+            .ok()
+            .filter(|id| *id <= 232)
+            .ok_or_else(|| NodeSetupError::DomainId(text.to_string())),
+    }
+}
+
+/// A validator: `Err(reason)` refuses the value (the set service returns the reason).
+pub type ParameterValidator = dyn Fn(&str, &ParameterValue) -> Result<(), String> + Send + Sync;
+
+/// Everything needed to create the node, resolved from the command line and environment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeSetup {
+    /// Absolute namespace, `/` for the root.
+    pub namespace: String,
+    /// Node name.
+    pub name: String,
+    /// DDS domain.
+    pub domain_id: u16,
+    /// Declared parameters with their start values (defaults, then files, then `-p`).
+    pub parameters: BTreeMap<String, ParameterValue>,
+    /// Overrides for parameters the node does not declare (ignored, as rclcpp does).
+    pub ignored_overrides: Vec<String>,
+}
+
+impl NodeSetup {
+    /// Resolves the node: `default_name` unless `-r __node:=`, root namespace unless
+    /// `-r __ns:=`, `domain_id` (see [`domain_id_from`]), and the start value of each
+    /// `declared` parameter. Every start value is checked by `validator`.
+    pub fn resolve(
+        default_name: &str,
+        args: &RosArgs,
+        domain_id: u16,
+        declared: &[(&str, ParameterValue)],
+        validator: &ParameterValidator,
+    ) -> Result<Self, NodeSetupError> {
+        let name = args
+            .node_name
+            .clone()
+            .unwrap_or_else(|| default_name.to_string());
+        let namespace = args.namespace.clone().unwrap_or_else(|| "/".to_string());
+        let mut setup = NodeSetup {
+            namespace,
+            name,
+            domain_id,
+            parameters: declared
+                .iter()
+                .map(|(n, v)| (n.to_string(), v.clone()))
+                .collect(),
+            ignored_overrides: Vec::new(),
+        };
+        let fqn = setup.fully_qualified_name();
+        let mut overrides = Vec::new();
+        for file in &args.params_files {
+            overrides.extend(load_params_file(file, &fqn)?);
+        }
+        overrides.extend(args.parameters.iter().cloned());
+        for (name, value) in overrides {
+            match setup.parameters.get_mut(&name) {
+                // built into every ros2-client node
+                None if name == "use_sim_time" => {
+                    setup.parameters.insert(name, value);
+                }
+                None => setup.ignored_overrides.push(name),
+                Some(current) => {
+                    let value = coerce(current, value);
+                    if std::mem::discriminant(current) != std::mem::discriminant(&value) {
+                        return Err(NodeSetupError::ParameterType {
+                            name,
+                            declared: current.clone(),
+                            given: value,
+                        });
+                    }
+                    *current = value;
+                }
+            }
+        }
+        for (name, value) in &setup.parameters {
+            validator(name, value).map_err(|reason| NodeSetupError::ParameterRefused {
+                name: name.clone(),
+                value: value.clone(),
+                reason,
+            })?;
+        }
+        Ok(setup)
+    }
+
+    /// `/<namespace>/<name>`.
+    pub fn fully_qualified_name(&self) -> String {
+        format!("{}/{}", self.namespace.trim_end_matches('/'), self.name)
+    }
+
+    /// The topic or service `name` (relative, absolute or `~/private`) after `args`' remap
+    /// rules, as a ros2-client [`Name`].
+    pub fn topic_name(&self, args: &RosArgs, name: &str) -> Result<Name, NodeSetupError> {
+        let resolved = args.remap(&self.namespace, &self.name, name);
+        Name::parse(&resolved).map_err(|_| NodeSetupError::Name(resolved))
+    }
+
+    /// Creates the DDS context on `domain_id` and the node with its declared parameters,
+    /// parameter services and /rosout. `validator` refuses sets with a reason;
+    /// `on_set` runs for every accepted value (at start-up and on each set).
+    pub fn create_node(
+        &self,
+        validator: Box<ParameterValidator>,
+        on_set: Box<ParameterValidator>,
+    ) -> Result<(Context, Node), NodeSetupError> {
+        check_network_isolation()?;
+        let context = Context::with_options(ContextOptions::new().domain_id(self.domain_id))
+            .map_err(|e| NodeSetupError::Create(format!("{e:?}")))?;
+        let node_name = NodeName::new(&self.namespace, &self.name)
+            .map_err(|_| NodeSetupError::Name(self.fully_qualified_name()))?;
+        let mut options = NodeOptions::new()
+            .enable_rosout(true)
+            .start_parameter_services(true)
+            .parameter_validator(validator)
+            .parameter_set_action(on_set);
+        for (name, value) in &self.parameters {
+            options = options.declare_parameter(name, value.clone());
+        }
+        let node = context
+            .new_node(node_name, options)
+            .map_err(|e| NodeSetupError::Create(format!("{e:?}")))?;
+        Ok((context, node))
+    }
+}
+
+/// An integer override of a double parameter is taken as that double (`-p rate:=10`).
+fn coerce(declared: &ParameterValue, value: ParameterValue) -> ParameterValue {
+    match (declared, value) {
+        (ParameterValue::Double(_), ParameterValue::Integer(i)) => ParameterValue::Double(i as f64),
+        (ParameterValue::DoubleArray(_), ParameterValue::IntegerArray(v)) => {
+            ParameterValue::DoubleArray(v.into_iter().map(|i| i as f64).collect())
+        }
+        (_, value) => value,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ros::args::parse_ros_args;
+
+    fn positive_rate(name: &str, value: &ParameterValue) -> Result<(), String> {
+        match (name, value) {
+            ("rate_hz", ParameterValue::Double(r)) if *r <= 0.0 => {
+                Err(format!("rate_hz must be > 0, got {r}"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    const DECLARED: &[(&str, ParameterValue)] = &[
+        ("rate_hz", ParameterValue::Double(10.0)),
+        ("channel", ParameterValue::String(String::new())),
+    ];
+
+    fn resolve(line: &str) -> Result<NodeSetup, NodeSetupError> {
+        let args = parse_ros_args(line.split_whitespace()).unwrap().ros;
+        NodeSetup::resolve("probe", &args, 0, DECLARED, &positive_rate)
+    }
+
+    #[test]
+    fn name_namespace_and_overrides() {
+        let s = resolve(
+            "--ros-args -r __ns:=/line1 -r __node:=p2 -p rate_hz:=25 -p channel:=de -p other:=1",
+        )
+        .unwrap();
+        assert_eq!(s.fully_qualified_name(), "/line1/p2");
+        assert_eq!(s.parameters["rate_hz"], ParameterValue::Double(25.0));
+        assert_eq!(s.parameters["channel"], ParameterValue::String("de".into()));
+        assert_eq!(s.ignored_overrides, ["other"]);
+        let args = parse_ros_args(["--ros-args", "-r", "vibration:=/raw/accel"])
+            .unwrap()
+            .ros;
+        assert_eq!(
+            s.topic_name(&args, "vibration").unwrap().to_string(),
+            "/raw/accel"
+        );
+        assert_eq!(
+            s.topic_name(&args, "speed").unwrap().to_string(),
+            "/line1/speed"
+        );
+        assert_eq!(resolve("").unwrap().fully_qualified_name(), "/probe");
+    }
+
+    #[test]
+    fn wrong_type_and_refused_values_fail_with_a_reason() {
+        assert!(matches!(
+            resolve("--ros-args -p channel:=3"),
+            Err(NodeSetupError::ParameterType { .. })
+        ));
+        match resolve("--ros-args -p rate_hz:=-1.0") {
+            Err(NodeSetupError::ParameterRefused { reason, .. }) => {
+                assert!(reason.contains("> 0"), "{reason}")
+            }
+            other => panic!("accepted: {other:?}"),
+        }
+        assert!(matches!(
+            resolve("--ros-args --params-file /nonexistent.yaml"),
+            Err(NodeSetupError::ParamsFile(_))
+        ));
+    }
+
+    #[test]
+    fn domain_id_parsing() {
+        assert_eq!(domain_id_from(None).unwrap(), 0);
+        assert_eq!(domain_id_from(Some("")).unwrap(), 0);
+        assert_eq!(domain_id_from(Some(" 42 ")).unwrap(), 42);
+        assert!(domain_id_from(Some("233")).is_err());
+        assert!(domain_id_from(Some("x")).is_err());
+        assert!(domain_id_from(Some("-1")).is_err());
+    }
+}
