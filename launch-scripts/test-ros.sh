@@ -37,31 +37,67 @@ line1:
       sample_rate_hz: 12000
 YAML
 
-start_ns=$(date +%s%N)
-"$PROBE" --period-ms 100 --ros-args -r __ns:=/line1 -r __node:=probe \
-    --params-file "$OUT/params.yaml" -p batch_size:=2048 > "$OUT/probe.out" 2> "$OUT/probe.err" &
-PROBE_PID=$!
+PROBE_PID=""
+PEER_PID=""
 cleanup() {
-    kill "$PROBE_PID" 2>/dev/null || true
-    wait "$PROBE_PID" 2>/dev/null || true
+    for pid in $PROBE_PID $PEER_PID; do
+        kill "$pid" 2>/dev/null || true
+        wait "$pid" 2>/dev/null || true
+    done
     rm -rf "$OUT"
 }
 trap cleanup EXIT
 
-status=0
-"$VENV/bin/python" tests/python/ros_interop.py --node /line1/probe --batch-size 2048 \
-    --channel de_accel --rpm 1797.0 --timeout 20 || status=$?
+start_probe() {
+    "$PROBE" --period-ms 100 --ros-args -r __ns:=/line1 -r __node:=probe \
+        --params-file "$OUT/params.yaml" -p batch_size:=2048 > "$OUT/probe.out" 2> "$OUT/probe.err" &
+    PROBE_PID=$!
+}
 
-echo "== ros_probe stdout (first lines)"
-head -n 12 "$OUT/probe.out"
-grep -v -E "Cannot remove (Reader|Writer)" "$OUT/probe.err" | head -n 20 >&2 || true
-if ! grep -q "^speed rpm=1797" "$OUT/probe.out"; then
-    echo "FAIL ros_probe never printed the ShaftSpeed from rclpy" >&2
-    status=1
-fi
-if ! kill -0 "$PROBE_PID" 2>/dev/null; then
-    echo "FAIL ros_probe exited early" >&2
-    status=1
-fi
-echo "test-ros: wall time $(( ($(date +%s%N) - start_ns) / 1000000 )) ms, status $status"
-exit "$status"
+# Scenario ORDER: "rust-first" (the rclpy peer joins a running node) or "rclpy-first"
+# (the Rust node joins 1 s after the peer's node is up: a late joiner).
+run_scenario() {
+    local order="$1" status=0
+    echo "== scenario $order"
+    local peer=("$VENV/bin/python" tests/python/ros_interop.py --node /line1/probe --batch-size 2048
+                --channel de_accel --rpm 1797.0 --timeout 20)
+    if [[ "$order" == "rust-first" ]]; then
+        start_probe
+        "${peer[@]}" || status=$?
+    else
+        "${peer[@]}" > "$OUT/peer.out" &
+        PEER_PID=$!
+        for _ in $(seq 200); do
+            grep -q "^peer ready" "$OUT/peer.out" && break
+            sleep 0.1
+        done
+        sleep 1
+        start_probe
+        wait "$PEER_PID" || status=$?
+        PEER_PID=""
+        cat "$OUT/peer.out"
+    fi
+    echo "-- ros_probe stdout (first lines)"
+    head -n 8 "$OUT/probe.out"
+    grep -v -E "Cannot remove (Reader|Writer)" "$OUT/probe.err" | head -n 20 >&2 || true
+    if ! grep -q "^speed rpm=1797" "$OUT/probe.out"; then
+        echo "FAIL ros_probe never printed the ShaftSpeed from rclpy" >&2
+        status=1
+    fi
+    if ! kill -0 "$PROBE_PID" 2>/dev/null; then
+        echo "FAIL ros_probe exited early" >&2
+        status=1
+    fi
+    kill "$PROBE_PID" 2>/dev/null || true
+    wait "$PROBE_PID" 2>/dev/null || true
+    PROBE_PID=""
+    return "$status"
+}
+
+start_ns=$(date +%s%N)
+failed=0
+run_scenario rust-first || failed=$((failed + 1))
+run_scenario rclpy-first || failed=$((failed + 1))
+echo "test-ros: wall time $(( ($(date +%s%N) - start_ns) / 1000000 )) ms"
+echo "test-ros: $((2 - failed)) passed, $failed failed"
+[[ "$failed" -eq 0 ]]

@@ -106,9 +106,8 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> anyhow::Result<()> {
     let parsed = parse_ros_args(std::env::args().skip(1)).context("bad ROS arguments")?;
-    let cli = Cli::try_parse_from(
-        std::iter::once("ros_probe".to_string()).chain(parsed.program.clone()),
-    )?;
+    let cli =
+        Cli::parse_from(std::iter::once("ros_probe".to_string()).chain(parsed.program.clone()));
     let ros = parsed.ros;
     let domain_id = domain_id_from(std::env::var("ROS_DOMAIN_ID").ok().as_deref())?;
     let declared = declared();
@@ -171,7 +170,12 @@ fn run() -> anyhow::Result<()> {
         speed.async_stream().for_each(move |result| {
             match result {
                 Ok((msg, _info)) => {
-                    println!("speed rpm={} frame={}", msg.rpm, msg.header.frame_id);
+                    println!(
+                        "speed rpm={} frame={} after_ms={}",
+                        msg.rpm,
+                        msg.header.frame_id,
+                        started.elapsed().as_millis()
+                    );
                     if let Ok(mut r) = last_rpm.lock() {
                         *r = Some(msg.rpm);
                     }

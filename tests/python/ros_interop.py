@@ -54,6 +54,7 @@ def main():
     rclpy.init()
     node = Node("interop_peer")
     t_node = time.monotonic()
+    print(f"peer ready after {t_node - t0:.3f} s", flush=True)
 
     state = {"batches": [], "diag": [], "first_batch": None, "first_diag": None, "echo": None}
 
