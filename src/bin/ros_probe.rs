@@ -2,10 +2,12 @@
 //! (to be replaced by the real monitor and simulator nodes).
 //!
 //! It publishes a synthetic accelerometer tone as `vibration` (bearing_monitor_msgs/
-//! VibrationBatch, sensor-data QoS) and a status on `/diagnostics` (reliable), subscribes to
+//! VibrationBatch, sensor-data QoS), its raw spectrum as `diagnostic_spectrum` and, once
+//! a speed is known, the kinematic `fault_severity` (both reliable), and a status on
+//! `/diagnostics` (reliable); it subscribes to
 //! `shaft_speed` (bearing_monitor_msgs/ShaftSpeed, sensor-data QoS) and reports the last
 //! speed in the diagnostics, and serves its parameters (`channel`, `unit`,
-//! `sample_rate_hz`, `batch_size`, `tone_hz`) over the parameter services; a bad value is
+//! `sample_rate_hz`, `batch_size`, `tone_hz`, `bearing`) over the parameter services; a bad value is
 //! refused with a reason.
 //!
 //!     launch-scripts/netns-run.sh target/debug/ros_probe --period-ms 100 --ros-args -r __ns:=/line1
@@ -16,13 +18,18 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
+use bearing_monitor::bearing::{fault_frequencies, Catalog};
+use bearing_monitor::dsp::{amplitude_spectrum, Window};
 use bearing_monitor::ros::args::parse_ros_args;
 use bearing_monitor::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use bearing_monitor::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use bearing_monitor::ros::messages::std_msgs::Header;
-use bearing_monitor::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
+use bearing_monitor::ros::messages::{
+    DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
+};
 use bearing_monitor::ros::node::{domain_id_from, NodeSetup};
 use bearing_monitor::ros::qos;
+use bearing_monitor::ros::reports::MarkedLine;
 use clap::Parser;
 use futures::StreamExt as _;
 use ros2_client::ParameterValue;
@@ -47,6 +54,7 @@ fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("sample_rate_hz", ParameterValue::Double(12_000.0)),
         ("batch_size", ParameterValue::Integer(1024)),
         ("tone_hz", ParameterValue::Double(162.0)),
+        ("bearing", ParameterValue::String("SKF-6205".into())),
     ]
 }
 
@@ -56,8 +64,8 @@ fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("sample_rate_hz", ParameterValue::Double(r)) if !(r.is_finite() && *r > 0.0) => Err(
             format!("sample_rate_hz must be a positive number of Hz, got {r}"),
         ),
-        ("batch_size", ParameterValue::Integer(n)) if !(1..=16_384).contains(n) => {
-            Err(format!("batch_size must be 1..=16384 samples, got {n}"))
+        ("batch_size", ParameterValue::Integer(n)) if !(16..=16_384).contains(n) => {
+            Err(format!("batch_size must be 16..=16384 samples, got {n}"))
         }
         ("unit", ParameterValue::String(u)) if !UNITS.contains(&u.as_str()) => {
             Err(format!("unit must be one of {UNITS:?}, got {u:?}"))
@@ -65,6 +73,10 @@ fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("tone_hz", ParameterValue::Double(f)) if !(f.is_finite() && *f >= 0.0) => {
             Err(format!("tone_hz must be >= 0 Hz, got {f}"))
         }
+        ("bearing", ParameterValue::String(id)) => Catalog::builtin()
+            .get(id)
+            .map(|_| ())
+            .map_err(|e| format!("bearing: {e}")),
         _ => Ok(()),
     }
 }
@@ -77,6 +89,7 @@ struct Settings {
     sample_rate_hz: f64,
     batch_size: usize,
     tone_hz: f64,
+    bearing: String,
 }
 
 impl Settings {
@@ -89,6 +102,7 @@ impl Settings {
                 self.batch_size = usize::try_from(*n).unwrap_or(1)
             }
             ("tone_hz", ParameterValue::Double(f)) => self.tone_hz = *f,
+            ("bearing", ParameterValue::String(s)) => self.bearing.clone_from(s),
             _ => {}
         }
     }
@@ -122,6 +136,7 @@ fn run() -> anyhow::Result<()> {
         sample_rate_hz: 1.0,
         batch_size: 1,
         tone_hz: 0.0,
+        bearing: String::new(),
     }));
     let on_set = {
         let settings = Arc::clone(&settings);
@@ -154,6 +169,18 @@ fn run() -> anyhow::Result<()> {
         &qos::sensor_data(),
     )?;
     let speed = node.create_subscription::<ShaftSpeed>(&speed_topic, None)?;
+    let severity_topic = node.create_topic(
+        &setup.topic_name(&ros, "fault_severity")?,
+        FaultSeverity::type_name(),
+        &qos::reliable(qos::DEFAULT_DEPTH),
+    )?;
+    let severity = node.create_publisher::<FaultSeverity>(&severity_topic, None)?;
+    let spectrum_topic = node.create_topic(
+        &setup.topic_name(&ros, "diagnostic_spectrum")?,
+        DiagnosticSpectrum::type_name(),
+        &qos::reliable(qos::DEFAULT_DEPTH),
+    )?;
+    let spectrum = node.create_publisher::<DiagnosticSpectrum>(&spectrum_topic, None)?;
 
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
@@ -204,8 +231,17 @@ fn run() -> anyhow::Result<()> {
                 })
                 .collect();
             phase_s += s.batch_size as f64 * dt;
+            let rpm = last_rpm.lock().ok().and_then(|r| *r);
+            let header = Header::new(stamp, &s.channel);
+            let (report, raw_spectrum) = match reports(&s, header.clone(), &samples, rpm) {
+                Ok(pair) => pair,
+                Err(e) => {
+                    eprintln!("warning: no spectrum or report for this batch: {e:#}");
+                    (None, None)
+                }
+            };
             let batch = VibrationBatch {
-                header: Header::new(stamp, &s.channel),
+                header,
                 sample_rate: s.sample_rate_hz,
                 unit: s.unit.clone(),
                 samples,
@@ -213,7 +249,14 @@ fn run() -> anyhow::Result<()> {
             if let Err(e) = vibration.publish(batch) {
                 eprintln!("warning: VibrationBatch not sent: {e:?}");
             }
-            let rpm = last_rpm.lock().ok().and_then(|r| *r);
+            if let Some(Err(e)) = raw_spectrum.map(|m| spectrum.publish(m)) {
+                eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
+            }
+            if let Some(report) = report {
+                if let Err(e) = severity.publish(report) {
+                    eprintln!("warning: FaultSeverity not sent: {e:?}");
+                }
+            }
             let status = DiagnosticStatus::new(
                 DiagnosticStatus::OK,
                 &format!("{}: {}", node.fully_qualified_name(), s.channel),
@@ -240,4 +283,48 @@ fn run() -> anyhow::Result<()> {
 
     executor.spawn(receive).detach();
     smol::block_on(executor.run(publish))
+}
+
+/// The kinematic report (once a shaft speed is known) and the raw spectrum of a batch,
+/// with the shaft rate and the first BPFI harmonics marked. The probe diagnoses nothing:
+/// fault `none`, expected and measured amplitudes read off the raw spectrum.
+fn reports(
+    s: &Settings,
+    header: Header,
+    samples: &[f32],
+    rpm: Option<f64>,
+) -> anyhow::Result<(Option<FaultSeverity>, Option<DiagnosticSpectrum>)> {
+    let signal: Vec<f64> = samples.iter().map(|&x| f64::from(x)).collect();
+    let raw = amplitude_spectrum(&signal, s.sample_rate_hz, Window::Hann)?;
+    let mut lines = Vec::new();
+    let report = match rpm {
+        Some(rpm) => {
+            let bearing = Catalog::builtin().get(&s.bearing)?;
+            let f = fault_frequencies(bearing, rpm / 60.0);
+            let mut report = FaultSeverity::kinematics(header.clone(), &s.bearing, rpm, &f);
+            lines.push(MarkedLine {
+                name: "FR".into(),
+                hz: f.shaft_hz,
+            });
+            for k in 1..=3 {
+                let name = if k == 1 {
+                    "BPFI".to_string()
+                } else {
+                    format!("{k}xBPFI")
+                };
+                lines.push(MarkedLine {
+                    name,
+                    hz: f64::from(k) * f.bpfi_hz,
+                });
+            }
+            for line in &lines[1..] {
+                let measured = raw.values.get(raw.bin(line.hz)).copied().unwrap_or(0.0);
+                report.push_line(line, 0.0, measured);
+            }
+            Some(report)
+        }
+        None => None,
+    };
+    let message = DiagnosticSpectrum::from_spectrum(header, DiagnosticSpectrum::RAW, &raw, &lines);
+    Ok((report, Some(message)))
 }

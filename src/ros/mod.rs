@@ -7,7 +7,8 @@
 //! - [`params_file`]: the standard parameter YAML,
 //! - [`qos`]: the REP-2003 sensor-data and reliable profiles,
 //! - [`diagnostics`]: DiagnosticStatus / DiagnosticArray builders for /diagnostics,
-//! - [`node`]: node creation (domain id, name, parameters with a validator, isolation check).
+//! - [`node`]: node creation (domain id, name, parameters with a validator, isolation check),
+//! - [`reports`]: FaultSeverity / DiagnosticSpectrum filled from core results.
 
 pub mod args;
 pub mod diagnostics;
@@ -16,3 +17,4 @@ pub mod msg_definition;
 pub mod node;
 pub mod params_file;
 pub mod qos;
+pub mod reports;

@@ -22,7 +22,7 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 
-from bearing_monitor_msgs.msg import ShaftSpeed, VibrationBatch
+from bearing_monitor_msgs.msg import DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import DescribeParameters, GetParameters, ListParameters, SetParameters
@@ -56,7 +56,8 @@ def main():
     t_node = time.monotonic()
     print(f"peer ready after {t_node - t0:.3f} s", flush=True)
 
-    state = {"batches": [], "diag": [], "first_batch": None, "first_diag": None, "echo": None}
+    state = {"batches": [], "diag": [], "first_batch": None, "first_diag": None, "echo": None,
+             "severity": [], "spectrum": []}
 
     def on_batch(msg):
         if state["first_batch"] is None:
@@ -75,6 +76,9 @@ def main():
     ns = namespace.rstrip("/")
     node.create_subscription(VibrationBatch, f"{ns}/vibration", on_batch, qos_profile_sensor_data)
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, QoSProfile(depth=10))
+    node.create_subscription(FaultSeverity, f"{ns}/fault_severity", state["severity"].append, QoSProfile(depth=10))
+    node.create_subscription(DiagnosticSpectrum, f"{ns}/diagnostic_spectrum", state["spectrum"].append,
+                             QoSProfile(depth=10))
     speed_pub = node.create_publisher(ShaftSpeed, f"{ns}/shaft_speed", qos_profile_sensor_data)
 
     def publish_speed():
@@ -93,7 +97,8 @@ def main():
         return predicate()
 
     # --- data in both directions
-    spin_until(lambda: state["batches"] and state["diag"] and state["echo"], args.timeout)
+    spin_until(lambda: state["batches"] and state["diag"] and state["echo"] and state["severity"]
+               and any(sm.line_names for sm in state["spectrum"]), args.timeout)
     if checks.check("VibrationBatch received", state["batches"]):
         b = state["batches"][0]
         checks.check(
@@ -107,6 +112,37 @@ def main():
     checks.check("/diagnostics received", state["diag"])
     if checks.check("ShaftSpeed reached Rust (rpm echoed in /diagnostics)", state["echo"]):
         checks.check("echoed rpm value", float(state["echo"][1]) == args.rpm, state["echo"][1])
+
+    # --- the two report messages (every field type of the interface package)
+    if checks.check("FaultSeverity received", state["severity"]):
+        f = state["severity"][-1]
+        order = f.bpfi_hz / (f.shaft_rpm / 60.0) if f.shaft_rpm else 0.0
+        checks.check("FaultSeverity kinematics (SKF-6205 BPFI = 5.415 x shaft rate)",
+                     f.bearing_id == "SKF-6205" and f.shaft_rpm == args.rpm and abs(order - 5.4152) < 0.03
+                     and f.bpfi_hz > f.bpfo_hz > f.bsf_hz > f.ftf_hz > 0,
+                     f"id={f.bearing_id} rpm={f.shaft_rpm} bpfi={f.bpfi_hz:.3f} bpfo={f.bpfo_hz:.3f} "
+                     f"bsf={f.bsf_hz:.3f} ftf={f.ftf_hz:.3f}")
+        checks.check("FaultSeverity lines and flags",
+                     list(f.expected_line_names) == ["BPFI", "2xBPFI", "3xBPFI"]
+                     and len(f.expected_line_hz) == len(f.expected_line_amplitude) == len(f.measured_line_amplitude) == 3
+                     and abs(f.expected_line_hz[1] - 2 * f.bpfi_hz) < 1e-9
+                     and f.fault == "none" and f.level == FaultSeverity.OK and f.calibrated is False
+                     and f.header.frame_id == args.channel,
+                     f"names={list(f.expected_line_names)} fault={f.fault!r} level={f.level} calibrated={f.calibrated}")
+    if checks.check("DiagnosticSpectrum received", state["spectrum"]):
+        sp = state["spectrum"][0]
+        peak = max(range(len(sp.magnitudes)), key=lambda k: sp.magnitudes[k])
+        peak_hz = sp.start_hz + peak * sp.step_hz
+        checks.check("DiagnosticSpectrum: RAW, axis, tone peak at 162 Hz",
+                     sp.kind == DiagnosticSpectrum.RAW and sp.start_hz == 0.0
+                     and abs(sp.step_hz - 12000.0 / len(state["batches"][0].samples)) < 1e-9
+                     and abs(peak_hz - 162.0) <= sp.step_hz and 0.5 < sp.magnitudes[peak] <= 1.01,
+                     f"kind={sp.kind} step={sp.step_hz:.3f} peak={peak_hz:.1f} Hz amp={sp.magnitudes[peak]:.3f}")
+        marked = [sm for sm in state["spectrum"] if sm.line_names]
+        checks.check("DiagnosticSpectrum marks FR and BPFI once the speed is known",
+                     marked and list(marked[-1].line_names) == ["FR", "BPFI", "2xBPFI", "3xBPFI"]
+                     and abs(marked[-1].line_hz[0] - args.rpm / 60.0) < 1e-9,
+                     marked and list(marked[-1].line_names))
 
     # --- graph
     names = node.get_node_names_and_namespaces()
@@ -158,7 +194,7 @@ def main():
         checks.check("set value applied (512-sample batches)", any(len(b.samples) == 512 for b in state["batches"]))
     bad = set_param("batch_size", ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=0))
     checks.check("set batch_size=0 refused with a reason",
-                 bad is not None and not bad.successful and "16384" in bad.reason, bad and bad.reason)
+                 bad is not None and not bad.successful and "16..=16384" in bad.reason, bad and bad.reason)
     wrong = set_param("batch_size", ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="many"))
     checks.check("set batch_size to a string refused", wrong is not None and not wrong.successful, wrong and wrong.reason)
     after = call(GetParameters, "get_parameters", GetParameters.Request(names=["batch_size"]))
