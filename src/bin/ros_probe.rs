@@ -249,8 +249,10 @@ fn run() -> anyhow::Result<()> {
             if let Err(e) = vibration.publish(batch) {
                 eprintln!("warning: VibrationBatch not sent: {e:?}");
             }
-            if let Some(Err(e)) = raw_spectrum.map(|m| spectrum.publish(m)) {
-                eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
+            if let Some(message) = raw_spectrum {
+                if let Err(e) = spectrum.publish(message) {
+                    eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
+                }
             }
             if let Some(report) = report {
                 if let Err(e) = severity.publish(report) {
