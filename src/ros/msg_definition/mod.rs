@@ -175,6 +175,8 @@ pub struct Field {
     pub ty: FieldType,
     /// Default value as written, for scalars.
     pub default: Option<String>,
+    /// 1-based line of the definition in the .msg file.
+    pub line: usize,
     /// Comment lines above the field and its trailing comment.
     pub doc: Vec<String>,
 }
@@ -188,6 +190,8 @@ pub struct Constant {
     pub ty: BaseType,
     /// Value as written.
     pub value: String,
+    /// 1-based line of the definition in the .msg file.
+    pub line: usize,
     /// Comment lines above the constant and its trailing comment.
     pub doc: Vec<String>,
 }

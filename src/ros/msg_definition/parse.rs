@@ -73,6 +73,7 @@ pub fn parse_message(package: &str, name: &str, text: &str) -> Result<MessageDef
                 name: ident.to_string(),
                 ty: ty.base,
                 value: value.trim().to_string(),
+                line: line_no,
                 doc,
             });
         } else {
@@ -83,6 +84,7 @@ pub fn parse_message(package: &str, name: &str, text: &str) -> Result<MessageDef
                 name: ident.to_string(),
                 ty,
                 default: (!after.is_empty()).then(|| after.to_string()),
+                line: line_no,
                 doc,
             });
         }
@@ -240,8 +242,11 @@ mod tests {
                 "`{bad}` gave {result:?}"
             );
         }
-        let overflow = parse_message("pkg", "Bad", "uint8 X=300\n").unwrap();
-        assert!(rust_module(&[overflow]).is_err());
+        let overflow = parse_message("pkg", "Bad", "# doc\n\nuint8 X=300\n").unwrap();
+        assert!(matches!(
+            rust_module(&[overflow]),
+            Err(MsgError::Syntax { line: 3, .. })
+        ));
         let too_long = parse_message("pkg", "Bad", "float64[33] x\n").unwrap();
         assert!(matches!(
             rust_module(&[too_long]),

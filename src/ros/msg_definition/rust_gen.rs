@@ -55,10 +55,15 @@ fn rust_field_type(
 }
 
 /// A Rust literal of `value` for a scalar of type `base`.
-fn rust_literal(def: &MessageDefinition, base: &BaseType, value: &str) -> Result<String, MsgError> {
+fn rust_literal(
+    def: &MessageDefinition,
+    line: usize,
+    base: &BaseType,
+    value: &str,
+) -> Result<String, MsgError> {
     let bad = |reason: String| MsgError::Syntax {
         message: def.name.clone(),
-        line: 0,
+        line,
         reason,
     };
     match base {
@@ -119,15 +124,15 @@ pub fn rust_module(defs: &[MessageDefinition]) -> Result<String, MsgError> {
         );
         let _ = writeln!(out, "pub struct {} {{", def.name);
         let mut defaults = String::new();
-        for (i, field) in def.fields.iter().enumerate() {
-            let ty = rust_field_type(def, i + 1, &field.ty)?;
+        for field in &def.fields {
+            let ty = rust_field_type(def, field.line, &field.ty)?;
             write_doc(&mut out, "    ", &field.doc);
             let ident = rust_ident(&field.name);
             let _ = writeln!(out, "    pub {ident}: {ty},");
             let value = match (&field.default, field.ty.arity) {
                 (None, _) => "Default::default()".to_string(),
                 (Some(v), Arity::Single) => {
-                    let lit = rust_literal(def, &field.ty.base, v)?;
+                    let lit = rust_literal(def, field.line, &field.ty.base, v)?;
                     if matches!(field.ty.base, BaseType::String { .. }) {
                         format!("{lit}.to_string()")
                     } else {
@@ -137,7 +142,7 @@ pub fn rust_module(defs: &[MessageDefinition]) -> Result<String, MsgError> {
                 (Some(_), _) => {
                     return Err(MsgError::Unsupported {
                         message: def.name.clone(),
-                        line: 0,
+                        line: field.line,
                         reason: format!("default value of array field `{}`", field.name),
                     })
                 }
@@ -166,9 +171,12 @@ pub fn rust_module(defs: &[MessageDefinition]) -> Result<String, MsgError> {
                 let (ty, lit) = match &c.ty {
                     BaseType::String { .. } => (
                         "&'static str".to_string(),
-                        rust_literal(def, &c.ty, &c.value)?,
+                        rust_literal(def, c.line, &c.ty, &c.value)?,
                     ),
-                    other => (rust_base_type(other), rust_literal(def, other, &c.value)?),
+                    other => (
+                        rust_base_type(other),
+                        rust_literal(def, c.line, other, &c.value)?,
+                    ),
                 };
                 write_doc(&mut out, "    ", &c.doc);
                 let _ = writeln!(out, "    pub const {}: {ty} = {lit};", c.name);
