@@ -10,3 +10,4 @@ pub mod bearing;
 pub mod cli;
 pub mod dsp;
 pub mod monitor;
+pub mod ros;
