@@ -1,0 +1,155 @@
+//! CSV recordings: a header row of channel names, one row per sample.
+//!
+//! - An optional time column named `t`, `time` or `time_s` (any case) gives the sample
+//!   rate: 1 / mean spacing, after checking that every step is within
+//!   [`UNIFORM_SPACING_TOLERANCE`] of the mean (a missing or repeated row is an error
+//!   naming its line).
+//! - A unit in brackets after a name sets the channel unit: `accel [g]`, `a_x (m/s^2)`.
+//! - Lines starting with `#` are comments; fields are trimmed; every value must parse as
+//!   a number, and an error names the line and the column.
+
+use std::path::Path;
+
+use ::csv::{ReaderBuilder, StringRecord, Trim};
+
+use super::error::ReadError;
+use super::recording::{Channel, Recording, SampleRateSource, Unit};
+
+/// Largest relative deviation of one time step from the mean step.
+pub const UNIFORM_SPACING_TOLERANCE: f64 = 0.01;
+
+const TIME_COLUMNS: [&str; 3] = ["t", "time", "time_s"];
+
+/// Reads a CSV file held in memory; `source` names it in errors and the result.
+pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadError> {
+    let fail = |line: u64, reason: String| ReadError::Csv {
+        path: source.to_path_buf(),
+        line,
+        reason,
+    };
+    let mut reader = ReaderBuilder::new()
+        .has_headers(true)
+        .trim(Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(bytes);
+    let header = reader
+        .headers()
+        .map_err(|e| fail(error_line(&e), format!("header: {e}")))?
+        .clone();
+    let columns: Vec<(String, Unit)> = header.iter().map(split_unit).collect();
+    let time_column = columns
+        .iter()
+        .position(|(name, _)| TIME_COLUMNS.iter().any(|t| name.eq_ignore_ascii_case(t)));
+    if columns.len() <= usize::from(time_column.is_some()) || header.iter().all(str::is_empty) {
+        return Err(fail(1, "header names no signal column".to_string()));
+    }
+
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+    let mut lines: Vec<u64> = Vec::new();
+    let mut record = StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => return Err(fail(error_line(&e), e.to_string())),
+        }
+        let line = record.position().map_or(0, |p| p.line());
+        for ((field, column), (name, _)) in record.iter().zip(values.iter_mut()).zip(&columns) {
+            let v: f64 = field
+                .parse()
+                .map_err(|_| fail(line, format!("column {name:?}: {field:?} is not a number")))?;
+            column.push(v);
+        }
+        lines.push(line);
+    }
+    if lines.is_empty() {
+        return Err(fail(1, "no data rows after the header".to_string()));
+    }
+
+    let sample_rate_hz = match time_column.and_then(|k| values.get(k)) {
+        Some(times) => Some(rate_from_times(times, &lines).map_err(|(line, r)| fail(line, r))?),
+        None => None,
+    };
+    let channels = columns
+        .into_iter()
+        .zip(values)
+        .enumerate()
+        .filter(|(k, _)| Some(*k) != time_column)
+        .map(|(_, ((name, unit), samples))| Channel {
+            name,
+            samples,
+            unit,
+        })
+        .collect();
+    Ok(Recording {
+        source: source.to_path_buf(),
+        channels,
+        sample_rate_hz,
+        sample_rate_source: sample_rate_hz.map(|_| SampleRateSource::File),
+        rpm: None,
+        scalars: Vec::new(),
+    })
+}
+
+fn error_line(e: &::csv::Error) -> u64 {
+    e.position().map_or(0, |p| p.line())
+}
+
+/// `"accel [g]"` -> (`"accel"`, G); a name without a known bracketed unit keeps it all.
+fn split_unit(header: &str) -> (String, Unit) {
+    let header = header.trim();
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let Some(inner) = header.strip_suffix(close) {
+            if let Some((name, unit)) = inner.rsplit_once(open) {
+                let unit = match unit.trim() {
+                    "g" => Unit::G,
+                    "m/s^2" | "m/s2" | "m/s²" | "m s^-2" => Unit::MetersPerSecond2,
+                    _ => Unit::Unknown,
+                };
+                return (name.trim().to_string(), unit);
+            }
+        }
+    }
+    (header.to_string(), Unit::Unknown)
+}
+
+/// Sample rate from a time column; errors carry the line of the offending row.
+fn rate_from_times(times: &[f64], lines: &[u64]) -> Result<f64, (u64, String)> {
+    let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
+    if let Some(i) = times.iter().position(|t| !t.is_finite()) {
+        return Err((line_of(i), "time is not finite".to_string()));
+    }
+    let (Some(first), Some(last)) = (times.first(), times.last()) else {
+        return Err((0, "no time values".to_string()));
+    };
+    if times.len() < 2 {
+        return Err((
+            line_of(0),
+            "one row is too few to derive a sample rate".to_string(),
+        ));
+    }
+    let step = (last - first) / (times.len() - 1) as f64;
+    if !(step > 0.0 && step.is_finite()) {
+        return Err((
+            line_of(times.len() - 1),
+            "time does not increase".to_string(),
+        ));
+    }
+    for (i, pair) in times.windows(2).enumerate() {
+        if let [a, b] = pair {
+            let deviation = ((b - a) - step).abs() / step;
+            if deviation > UNIFORM_SPACING_TOLERANCE {
+                return Err((
+                    line_of(i + 1),
+                    format!(
+                        "time step {} s differs from the mean step {step} s by {:.1} % \
+                         (non-uniform sampling, or a missing/repeated row)",
+                        b - a,
+                        deviation * 100.0
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(1.0 / step)
+}
