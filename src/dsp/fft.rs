@@ -43,3 +43,38 @@ pub fn rfft(input: &[f64]) -> Vec<Complex<f64>> {
         .expect("buffer sizes come from the plan");
     out
 }
+
+/// Inverse real FFT of the `n / 2 + 1` bins of a length-`n` signal, normalised by 1/n
+/// (so `irfft(&rfft(x), x.len()) == x`). The imaginary parts of DC and (even n) Nyquist
+/// are ignored, as they must be zero for a real signal.
+pub fn irfft(bins: &[Complex<f64>], n: usize) -> Vec<f64> {
+    let plan = real_inverse(n);
+    let mut input = plan.make_input_vec();
+    let m = input.len().min(bins.len());
+    input[..m].copy_from_slice(&bins[..m]);
+    if let Some(first) = input.first_mut() {
+        first.im = 0.0;
+    }
+    if n % 2 == 0 {
+        if let Some(last) = input.last_mut() {
+            last.im = 0.0;
+        }
+    }
+    let mut out = plan.make_output_vec();
+    plan.process(&mut input, &mut out)
+        .expect("buffer sizes come from the plan");
+    let scale = 1.0 / n as f64;
+    out.iter_mut().for_each(|v| *v *= scale);
+    out
+}
+
+/// In-place inverse complex FFT, normalised by 1/n.
+pub fn ifft_normalized(buffer: &mut [Complex<f64>]) {
+    let n = buffer.len();
+    if n == 0 {
+        return;
+    }
+    complex_inverse(n).process(buffer);
+    let scale = 1.0 / n as f64;
+    buffer.iter_mut().for_each(|v| *v *= scale);
+}

@@ -3,14 +3,32 @@
 //! Pure functions over sample slices (f64, SI units). FFT plans are made once per
 //! size and thread (see [`fft`]) and reused on every call.
 
+pub mod cepstrum;
+pub mod envelope;
 pub mod fft;
+pub mod filter;
+pub mod floor;
+pub mod levels;
 pub mod peaks;
 pub mod spectrum;
+pub mod synthetic;
+pub mod welch;
 
 use thiserror::Error;
 
+pub use cepstrum::cepstral_prewhiten;
+pub use envelope::{
+    analytic_bandpass, analytic_signal, envelope_spectrum, spectrum_of_envelope, squared_envelope,
+};
+pub use filter::{bandpass, BandMask};
+pub use floor::{local_noise_floor, noise_floor};
+pub use levels::{
+    overall_levels, plain_kurtosis, rms, velocity_from_acceleration, velocity_rms, OverallLevels,
+    ISO_VELOCITY_BAND_HZ,
+};
 pub use peaks::{interpolated_peak, refine_peak, tone_amplitude, Peak};
 pub use spectrum::{amplitude_spectrum, Spectrum, Window};
+pub use welch::{welch, welch_psd, welch_scaled, WelchScaling};
 
 /// Why a signal could not be processed.
 #[derive(Debug, Error, PartialEq)]
@@ -27,6 +45,38 @@ pub enum DspError {
         high_hz: f64,
         nyquist_hz: f64,
     },
+    #[error("segment length {segment_len} must be in [{min}, {len}] (the signal length)")]
+    BadSegment {
+        segment_len: usize,
+        min: usize,
+        len: usize,
+    },
+    #[error("overlap must be a fraction in [0, 1), got {0}")]
+    BadOverlap(f64),
+    #[error("kurtogram level {requested} is out of range: 1..={max} for this signal length")]
+    BadLevel { requested: usize, max: usize },
+    #[error("window width must be finite and > 0 Hz, got {0}")]
+    BadWidth(f64),
+}
+
+/// Checks a frequency band: finite, 0 <= low < high <= Nyquist.
+pub fn check_band(band_hz: (f64, f64), fs: f64) -> Result<(), DspError> {
+    let (low_hz, high_hz) = band_hz;
+    let nyquist_hz = fs / 2.0;
+    if low_hz.is_finite()
+        && high_hz.is_finite()
+        && low_hz >= 0.0
+        && high_hz > low_hz
+        && high_hz <= nyquist_hz
+    {
+        Ok(())
+    } else {
+        Err(DspError::BadBand {
+            low_hz,
+            high_hz,
+            nyquist_hz,
+        })
+    }
 }
 
 /// Common input checks: a usable rate, enough samples, no NaN or infinity.

@@ -19,7 +19,7 @@ pub struct Peak {
 /// frequency, scaled so that a sinusoid of amplitude A reads A. O(n).
 pub fn tone_amplitude(signal: &[f64], fs: f64, hz: f64) -> f64 {
     let n = signal.len();
-    if n < 2 || !(fs > 0.0) {
+    if n < 2 || fs.is_nan() || fs <= 0.0 {
         return 0.0;
     }
     // Rotate a phasor instead of calling sin/cos per sample; renormalise now and then.

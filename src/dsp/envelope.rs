@@ -1,0 +1,211 @@
+//! Envelope analysis: analytic signal by FFT (Hilbert transform), the squared envelope
+//! of a demodulation band, and the (squared-)envelope spectrum.
+//!
+//! The band is applied in the same FFT as the Hilbert transform (mask of
+//! [`BandMask`]: flat in the band, short raised-cosine tapers outside), so the whole
+//! demodulation is one forward real FFT and one inverse complex FFT.
+//!
+//! Edge effects: the FFT treats the block as one period. For x = (1 + m cos 2 pi fm t)
+//! cos 2 pi fc t with fm, fc on bin centres (whole periods in the block) and the
+//! carrier +- fm inside the band, the envelope is exactly 1 + m cos 2 pi fm t to
+//! rounding everywhere. A block that does not wrap smoothly is disturbed near its two
+//! ends, over about 2 / taper_hz seconds (taper_hz = max(5 % of the bandwidth, 2 bins)).
+
+use super::filter::BandMask;
+use super::{check_signal, fft, DspError, Spectrum, Window};
+use fft::Complex64;
+
+/// Analytic signal z = x + j H{x} of a real block (full band, as scipy.signal.hilbert):
+/// Re z == x.
+pub fn analytic_signal(signal: &[f64]) -> Result<Vec<Complex64>, DspError> {
+    check_signal(signal, 1.0, 2)?;
+    let n = signal.len();
+    let bins = fft::rfft(signal);
+    let mut z = vec![Complex64::new(0.0, 0.0); n];
+    for (k, c) in bins.iter().enumerate() {
+        let single = k == 0 || (n % 2 == 0 && k == n / 2);
+        z[k] = if single { *c } else { *c * 2.0 };
+    }
+    fft::ifft_normalized(&mut z);
+    Ok(z)
+}
+
+/// Analytic signal of the band `band_hz` = (low, high) [Hz] of `signal`: the positive
+/// frequencies in the band (masked by [`BandMask`]), doubled; Re z is the band-passed
+/// signal, |z| its envelope.
+pub fn analytic_bandpass(
+    signal: &[f64],
+    fs: f64,
+    band_hz: (f64, f64),
+) -> Result<Vec<Complex64>, DspError> {
+    check_signal(signal, fs, 4)?;
+    let n = signal.len();
+    let mask = BandMask::new(band_hz, fs, n)?;
+    let df = fs / n as f64;
+    let bins = fft::rfft(signal);
+    let mut z = vec![Complex64::new(0.0, 0.0); n];
+    for k in mask.bin_range(fs, n) {
+        let single = k == 0 || (n % 2 == 0 && k == n / 2);
+        let g = mask.gain(k as f64 * df) * if single { 1.0 } else { 2.0 };
+        z[k] = bins[k] * g;
+    }
+    fft::ifft_normalized(&mut z);
+    Ok(z)
+}
+
+/// Squared envelope |z|^2 of the band `band_hz` (signal units^2), one value per sample.
+pub fn squared_envelope(
+    signal: &[f64],
+    fs: f64,
+    band_hz: (f64, f64),
+) -> Result<Vec<f64>, DspError> {
+    Ok(analytic_bandpass(signal, fs, band_hz)?
+        .iter()
+        .map(|c| c.norm_sqr())
+        .collect())
+}
+
+/// Envelope spectrum of the band `band_hz`: the amplitude spectrum (Hann, amplitude
+/// correct: a component a cos(2 pi f t) of the squared envelope reads a) of the squared
+/// envelope with its mean removed. Units: signal units^2. Bin spacing fs / n; the axis
+/// stops where the squared envelope has no content: at the band's width (plus its
+/// tapers), at most Nyquist.
+///
+/// For the AM signal (1 + m cos 2 pi fm t) cos 2 pi fc t the squared envelope is
+/// 1 + m^2/2 + 2 m cos(2 pi fm t) + (m^2/2) cos(4 pi fm t): lines 2m at fm, m^2/2 at 2 fm.
+pub fn envelope_spectrum(
+    signal: &[f64],
+    fs: f64,
+    band_hz: (f64, f64),
+) -> Result<Spectrum, DspError> {
+    let env = squared_envelope(signal, fs, band_hz)?;
+    let mask = BandMask::new(band_hz, fs, signal.len())?;
+    spectrum_of_envelope(&env, fs, mask.support_hz())
+}
+
+/// Amplitude spectrum (Hann, mean removed, amplitude-correct) of an envelope (or any
+/// block), truncated to `max_hz` (at most Nyquist).
+pub fn spectrum_of_envelope(envelope: &[f64], fs: f64, max_hz: f64) -> Result<Spectrum, DspError> {
+    check_signal(envelope, fs, 4)?;
+    let n = envelope.len();
+    let mean = envelope.iter().sum::<f64>() / n as f64;
+    let w = Window::Hann.coefficients(n);
+    let gain: f64 = w.iter().sum();
+    let windowed: Vec<f64> = envelope
+        .iter()
+        .zip(&w)
+        .map(|(e, w)| (e - mean) * w)
+        .collect();
+    let bins = fft::rfft(&windowed);
+    let df = fs / n as f64;
+    let keep = if max_hz.is_finite() && max_hz >= 0.0 {
+        ((max_hz / df).floor() as usize + 1).min(bins.len())
+    } else {
+        bins.len()
+    };
+    let values = bins[..keep]
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            c.norm() * if single { 1.0 } else { 2.0 } / gain
+        })
+        .collect();
+    Ok(Spectrum {
+        start_hz: 0.0,
+        step_hz: df,
+        values,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dsp::synthetic::{sum, tone, white_noise};
+    use std::f64::consts::TAU;
+
+    fn am(n: usize, fs: f64, fc: f64, fm: f64, m: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (1.0 + m * (TAU * fm * t).cos()) * (TAU * fc * t).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn envelope_of_am_signal_is_exact() {
+        let (fs, n, fc, fm, m) = (12_000.0, 12_000, 3000.0, 50.0, 0.6);
+        let x = am(n, fs, fc, fm, m);
+        // plus an out-of-band tone that the band-pass must remove
+        let x = sum(&[&x, &tone(n, fs, 800.0, 2.0, 0.0)]);
+        let env = squared_envelope(&x, fs, (2800.0, 3200.0)).unwrap();
+        let err = env
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                let truth = 1.0 + m * (TAU * fm * i as f64 / fs).cos();
+                (e.sqrt() - truth).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(err < 1e-9, "max envelope error {err}");
+    }
+
+    #[test]
+    fn off_bin_am_is_exact_away_from_the_block_edges() {
+        // 0.5 s, carrier and modulation not on bin centres: only the edges are disturbed
+        let (fs, n, fc, fm, m) = (12_000.0, 6000, 3001.3, 47.3, 0.5);
+        let x = am(n, fs, fc, fm, m);
+        let band = (2700.0, 3300.0); // taper 30 Hz: edge zone ~ 2 / 30 s = 800 samples
+        let env = squared_envelope(&x, fs, band).unwrap();
+        let err = |range: std::ops::Range<usize>| {
+            range
+                .map(|i| {
+                    let truth = 1.0 + m * (TAU * fm * i as f64 / fs).cos();
+                    (env[i].sqrt() - truth).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        let interior = err(800..n - 800);
+        assert!(interior < 2e-3, "interior error {interior}");
+        assert!(err(0..n) > interior, "edges should be the worst part");
+    }
+
+    #[test]
+    fn envelope_spectrum_reads_the_modulation_lines() {
+        let (fs, n, fc, fm, m) = (25_600.0, 25_600, 5000.0, 87.0, 0.4);
+        let noise = white_noise(n, 0.05, 3);
+        let x = sum(&[&am(n, fs, fc, fm, m), &noise]);
+        let s = envelope_spectrum(&x, fs, (4500.0, 5500.0)).unwrap();
+        assert!(
+            (s.values[s.bin(fm)] - 2.0 * m).abs() < 0.02,
+            "{}",
+            s.values[87]
+        );
+        assert!((s.values[s.bin(2.0 * fm)] - m * m / 2.0).abs() < 0.02);
+        assert!(
+            s.max_hz() <= 1100.0 && s.max_hz() >= 1000.0,
+            "{}",
+            s.max_hz()
+        );
+        assert!(s.values[s.bin(300.0)] < 0.02);
+    }
+
+    #[test]
+    fn hilbert_of_cosine_is_sine() {
+        let (fs, n) = (1000.0, 1000);
+        let z = analytic_signal(&tone(n, fs, 40.0, 1.5, 0.0)).unwrap();
+        for (i, c) in z.iter().enumerate() {
+            let t = TAU * 40.0 * i as f64 / fs;
+            assert!((c.re - 1.5 * t.cos()).abs() < 1e-9);
+            assert!((c.im - 1.5 * t.sin()).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn bad_band_is_an_error() {
+        let x = tone(1000, 1000.0, 40.0, 1.0, 0.0);
+        assert!(envelope_spectrum(&x, 1000.0, (400.0, 600.0)).is_err());
+        assert!(squared_envelope(&x, 1000.0, (300.0, 100.0)).is_err());
+    }
+}
