@@ -8,6 +8,7 @@ pub mod envelope;
 pub mod fft;
 pub mod filter;
 pub mod floor;
+pub mod kurtogram;
 pub mod levels;
 pub mod peaks;
 pub mod spectrum;
@@ -22,6 +23,9 @@ pub use envelope::{
 };
 pub use filter::{bandpass, BandMask};
 pub use floor::{local_noise_floor, noise_floor};
+pub use kurtogram::{
+    default_max_level, kurtogram, max_level_for, BandSelection, Kurtogram, KurtogramCell,
+};
 pub use levels::{
     overall_levels, plain_kurtosis, rms, velocity_from_acceleration, velocity_rms, OverallLevels,
     ISO_VELOCITY_BAND_HZ,
