@@ -2,8 +2,8 @@
 //!
 //! - An optional time column named `t`, `time` or `time_s` (any case) gives the sample
 //!   rate: 1 / mean spacing, after checking that every step is within
-//!   [`UNIFORM_SPACING_TOLERANCE`] of the mean (a missing or repeated row is an error
-//!   naming its line).
+//!   [`UNIFORM_SPACING_TOLERANCE`] of the median step (a missing or repeated row is an
+//!   error naming its line).
 //! - A unit in brackets after a name sets the channel unit: `accel [g]`, `a_x (m/s^2)`.
 //! - Lines starting with `#` are comments; fields are trimmed; every value must parse as
 //!   a number, and an error names the line and the column.
@@ -15,7 +15,7 @@ use ::csv::{ReaderBuilder, StringRecord, Trim};
 use super::error::ReadError;
 use super::recording::{Channel, Recording, SampleRateSource, Unit};
 
-/// Largest relative deviation of one time step from the mean step.
+/// Largest relative deviation of one time step from the median step.
 pub const UNIFORM_SPACING_TOLERANCE: f64 = 0.01;
 
 const TIME_COLUMNS: [&str; 3] = ["t", "time", "time_s"];
@@ -114,42 +114,54 @@ fn split_unit(header: &str) -> (String, Unit) {
 }
 
 /// Sample rate from a time column; errors carry the line of the offending row.
+///
+/// Each step is compared with the median step (robust to the very rows it must find);
+/// the rate is 1 / mean step.
 fn rate_from_times(times: &[f64], lines: &[u64]) -> Result<f64, (u64, String)> {
     let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
     if let Some(i) = times.iter().position(|t| !t.is_finite()) {
         return Err((line_of(i), "time is not finite".to_string()));
     }
-    let (Some(first), Some(last)) = (times.first(), times.last()) else {
-        return Err((0, "no time values".to_string()));
-    };
-    if times.len() < 2 {
+    let steps: Vec<f64> = times
+        .windows(2)
+        .filter_map(|w| match w {
+            [a, b] => Some(b - a),
+            _ => None,
+        })
+        .collect();
+    if steps.is_empty() {
         return Err((
             line_of(0),
             "one row is too few to derive a sample rate".to_string(),
         ));
     }
-    let step = (last - first) / (times.len() - 1) as f64;
-    if !(step > 0.0 && step.is_finite()) {
-        return Err((
-            line_of(times.len() - 1),
-            "time does not increase".to_string(),
-        ));
+    let mut sorted = steps.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+    if !median.is_finite() || median <= 0.0 {
+        return Err((line_of(1), "time does not increase".to_string()));
     }
-    for (i, pair) in times.windows(2).enumerate() {
-        if let [a, b] = pair {
-            let deviation = ((b - a) - step).abs() / step;
-            if deviation > UNIFORM_SPACING_TOLERANCE {
-                return Err((
-                    line_of(i + 1),
-                    format!(
-                        "time step {} s differs from the mean step {step} s by {:.1} % \
-                         (non-uniform sampling, or a missing/repeated row)",
-                        b - a,
-                        deviation * 100.0
-                    ),
-                ));
-            }
+    for (i, step) in steps.iter().enumerate() {
+        let deviation = (step - median).abs() / median;
+        if deviation > UNIFORM_SPACING_TOLERANCE {
+            return Err((
+                line_of(i + 1),
+                format!(
+                    "time step {step} s differs from the median step {median} s by {:.1} % \
+                     (non-uniform sampling, or a missing/repeated row)",
+                    deviation * 100.0
+                ),
+            ));
         }
     }
-    Ok(1.0 / step)
+    let span = times.last().copied().unwrap_or(0.0) - times.first().copied().unwrap_or(0.0);
+    let rate = steps.len() as f64 / span;
+    if rate.is_finite() && rate > 0.0 {
+        Ok(rate)
+    } else {
+        Err((
+            line_of(times.len() - 1),
+            format!("time span {span} s gives no sample rate"),
+        ))
+    }
 }
