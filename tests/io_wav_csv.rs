@@ -6,9 +6,9 @@ mod common;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-use bearing_monitor::io::csv::read_csv_bytes;
+use bearing_monitor::io::csv::{read_csv_bytes, write_csv};
 use bearing_monitor::io::wav::read_wav_bytes;
-use bearing_monitor::io::{read_recording, ReadError, SampleRateSource, Unit};
+use bearing_monitor::io::{read_recording, Channel, ReadError, Recording, SampleRateSource, Unit};
 use hound::{SampleFormat, WavSpec, WavWriter};
 
 fn wav_bytes(spec: WavSpec, frames: &[Vec<f64>]) -> Vec<u8> {
@@ -149,6 +149,45 @@ fn csv_without_time_has_no_rate_and_one_column_is_the_default() {
         rec.channel(None).expect("one column").samples,
         [1.0, 2.5, -0.03]
     );
+}
+
+#[test]
+fn written_csv_reads_back_exactly() {
+    let fs = 48_828.0;
+    let signal = |k: f64| {
+        (0..300)
+            .map(|i| (i as f64 * k).sin() / 3.0)
+            .collect::<Vec<_>>()
+    };
+    let rec = Recording {
+        source: PathBuf::from("sim"),
+        channels: vec![
+            Channel {
+                name: "accel".into(),
+                samples: signal(0.1),
+                unit: Unit::G,
+            },
+            Channel {
+                name: "a_si".into(),
+                samples: signal(0.7),
+                unit: Unit::MetersPerSecond2,
+            },
+        ],
+        sample_rate_hz: Some(fs),
+        sample_rate_source: Some(SampleRateSource::File),
+        rpm: None,
+        scalars: Vec::new(),
+    };
+    let mut out = Vec::new();
+    write_csv(&mut out, &rec).expect("write to memory");
+    let back = read_csv_bytes(&out, Path::new("sim.csv")).expect("reads back");
+    assert_eq!(back.channels, rec.channels);
+    let rate = back.sample_rate_hz.expect("rate");
+    assert!((rate - fs).abs() < 1e-6 * fs, "{rate}");
+
+    let mut ragged = rec.clone();
+    ragged.channels[1].samples.pop();
+    assert!(write_csv(Vec::new(), &ragged).is_err());
 }
 
 fn csv_error(text: &str) -> (u64, String) {

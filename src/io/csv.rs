@@ -165,3 +165,43 @@ fn rate_from_times(times: &[f64], lines: &[u64]) -> Result<f64, (u64, String)> {
         ))
     }
 }
+
+/// Writes a recording as CSV that [`read_csv_bytes`] reads back: a `time_s` column when
+/// the sample rate is known, then one column per channel, its unit in brackets
+/// (`accel [g]`). Values are written with full f64 precision.
+pub fn write_csv<W: std::io::Write>(out: W, recording: &Recording) -> std::io::Result<()> {
+    let len = recording.channels.first().map_or(0, |c| c.samples.len());
+    if recording.channels.iter().any(|c| c.samples.len() != len) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "channels of different lengths cannot share one CSV time axis",
+        ));
+    }
+    let mut writer = ::csv::Writer::from_writer(out);
+    let mut header: Vec<String> = Vec::new();
+    if recording.sample_rate_hz.is_some() {
+        header.push("time_s".to_string());
+    }
+    header.extend(recording.channels.iter().map(|c| match c.unit {
+        Unit::G => format!("{} [g]", c.name),
+        Unit::MetersPerSecond2 => format!("{} [m/s^2]", c.name),
+        Unit::Unknown => c.name.clone(),
+    }));
+    writer.write_record(&header)?;
+    let mut row: Vec<String> = Vec::with_capacity(header.len());
+    for i in 0..len {
+        row.clear();
+        if let Some(fs) = recording.sample_rate_hz {
+            row.push((i as f64 / fs).to_string());
+        }
+        row.extend(
+            recording
+                .channels
+                .iter()
+                .filter_map(|c| c.samples.get(i))
+                .map(f64::to_string),
+        );
+        writer.write_record(&row)?;
+    }
+    writer.flush()
+}

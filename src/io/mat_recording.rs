@@ -25,12 +25,12 @@ pub fn read_mat_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         path: source.to_path_buf(),
         source: e,
     })?;
+    let names: Vec<String> = file.variables.iter().map(|v| v.name.clone()).collect();
     let mut found = Found::default();
-    for var in &file.variables {
-        collect(&var.name, &var.value, &mut found);
+    for var in file.variables {
+        collect(&var.name, var.value, &mut found);
     }
     if found.channels.is_empty() {
-        let names: Vec<&str> = file.variables.iter().map(|v| v.name.as_str()).collect();
         return Err(ReadError::NoSignal {
             path: source.to_path_buf(),
             reason: format!(
@@ -63,21 +63,22 @@ struct Found {
     scalars: Vec<(String, f64)>,
 }
 
-fn collect(path: &str, value: &MatValue, found: &mut Found) {
+/// Moves the signals and scalars of `value` (named `path`) into `found`.
+fn collect(path: &str, value: MatValue, found: &mut Found) {
     match value {
         MatValue::Numeric(n) if !n.is_complex && !n.is_logical => collect_numeric(path, n, found),
         MatValue::Struct(s) => {
             let single = s.len() == 1;
-            for index in 0..s.len() {
+            let mut values = s.values.into_iter();
+            for index in 0..s.dims.iter().product::<usize>() {
                 for field in &s.field_names {
-                    if let Some(v) = s.element_field(index, field) {
-                        let element = if single {
-                            path.to_string()
-                        } else {
-                            format!("{path}({})", index + 1)
-                        };
-                        collect(&format!("{element}.{field}"), v, found);
-                    }
+                    let Some(v) = values.next() else { return };
+                    let element = if single {
+                        path.to_string()
+                    } else {
+                        format!("{path}({})", index + 1)
+                    };
+                    collect(&format!("{element}.{field}"), v, found);
                 }
             }
         }
@@ -92,13 +93,13 @@ fn collect(path: &str, value: &MatValue, found: &mut Found) {
     }
 }
 
-fn collect_numeric(path: &str, n: &NumericArray, found: &mut Found) {
+fn collect_numeric(path: &str, n: NumericArray, found: &mut Found) {
     if let Some(v) = n.scalar() {
         found.scalars.push((path.to_string(), v));
     } else if n.len() >= 2 && n.is_vector() {
         found.channels.push(Channel {
             name: path.to_string(),
-            samples: n.real.clone(),
+            samples: n.real,
             unit: unit_of(path),
         });
     } else if let Some((rows, cols)) = n.rows_cols() {

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod mat_builder;
+pub mod mat_fixtures;
 
 use std::path::PathBuf;
 
