@@ -8,5 +8,6 @@
 
 pub mod bearing;
 pub mod cli;
+pub mod diagnosis;
 pub mod dsp;
 pub mod io;

@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Kinematic fault frequencies (BPFI, BPFO, BSF, FTF) of a catalog bearing.
     Faults(cli::faults::FaultsArgs),
+    /// Diagnose a recording: fault family, confidence, levels, severity.
+    Diagnose(cli::diagnose::DiagnoseArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -27,6 +29,7 @@ fn main() -> std::process::ExitCode {
         .init();
     let result = match Cli::parse().command {
         Command::Faults(args) => cli::faults::run(&args),
+        Command::Diagnose(args) => cli::diagnose::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,4 +1,6 @@
 //! The offline command line's subcommands: thin shells over the library.
 
+pub mod diagnose;
+pub mod diagnose_plot;
 pub mod faults;
 pub mod plot;

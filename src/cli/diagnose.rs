@@ -1,0 +1,235 @@
+//! `bearing diagnose`: read a recording, run `diagnosis::analyze`, print text or JSON,
+//! optionally plot the envelope spectrum and the kurtogram.
+
+use crate::bearing::Catalog;
+use crate::diagnosis::{self, AnalysisConfig, BandChoice, Diagnosis, Fault, Unit};
+use crate::io::{read_recording, SampleRateSource};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct DiagnoseArgs {
+    /// Recording: .mat (CWRU, MFPT), .wav or .csv.
+    pub file: PathBuf,
+    /// Bearing id from the catalog (params/bearings.yaml), e.g. SKF-6205.
+    #[arg(long)]
+    pub bearing: String,
+    /// Shaft speed [r/min] (overrides the file's).
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// Sample rate [Hz] (overrides the file's or the one implied by its name).
+    #[arg(long)]
+    pub fs: Option<f64>,
+    /// Channel: exact name or DE / FE / BA / gs. Default: the only one, else DE.
+    #[arg(long)]
+    pub channel: Option<String>,
+    /// Fixed demodulation band LOW,HIGH [Hz] instead of the kurtogram's.
+    #[arg(long, value_parser = parse_band)]
+    pub band: Option<(f64, f64)>,
+    /// Skip cepstral pre-whitening (paths M2/M3 then use the raw signal).
+    #[arg(long)]
+    pub no_prewhiten: bool,
+    /// Unit of the samples when the file does not say: g or m/s2.
+    #[arg(long)]
+    pub unit: Option<String>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a PNG: envelope spectrum with the family lines, and the kurtogram.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+fn parse_band(s: &str) -> std::result::Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("expected LOW,HIGH in Hz, got `{s}`"))?;
+    let low: f64 = a
+        .trim()
+        .parse()
+        .map_err(|e| format!("band low `{a}`: {e}"))?;
+    let high: f64 = b
+        .trim()
+        .parse()
+        .map_err(|e| format!("band high `{b}`: {e}"))?;
+    if !(low.is_finite() && high.is_finite() && low >= 0.0 && high > low) {
+        return Err(format!(
+            "band must satisfy 0 <= LOW < HIGH, got {low},{high}"
+        ));
+    }
+    Ok((low, high))
+}
+
+/// Everything the diagnosis needs from a file and the options.
+pub struct Input {
+    pub samples: Vec<f64>,
+    pub fs: f64,
+    pub unit: Unit,
+    pub shaft_hz: f64,
+    pub channel: String,
+}
+
+/// Read the file and resolve channel, rate, unit and speed (errors name what is missing).
+pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
+    let rec =
+        read_recording(&args.file).with_context(|| format!("reading {}", args.file.display()))?;
+    let channel = match rec.channel(args.channel.as_deref()) {
+        Ok(c) => c,
+        Err(e) if args.channel.is_none() => rec.channel(Some("DE")).map_err(|_| e)?,
+        Err(e) => return Err(e.into()),
+    };
+    let fs = match (args.fs, rec.sample_rate_hz) {
+        (Some(fs), _) => fs,
+        (None, Some(fs)) => {
+            if rec.sample_rate_source == Some(SampleRateSource::FileName) {
+                tracing::info!("sample rate {fs} Hz inferred from the file name; --fs overrides");
+            }
+            fs
+        }
+        (None, None) => bail!(
+            "{} does not state its sample rate: pass --fs HZ",
+            args.file.display()
+        ),
+    };
+    if !(fs.is_finite() && fs > 0.0) {
+        bail!("sample rate must be a finite rate > 0 Hz, got {fs}");
+    }
+    let rpm = match (args.rpm, rec.rpm) {
+        (Some(r), _) => r,
+        (None, Some(r)) => r,
+        (None, None) => bail!(
+            "{} does not state the shaft speed: pass --rpm R",
+            args.file.display()
+        ),
+    };
+    if !(rpm.is_finite() && rpm > 0.0) {
+        bail!("shaft speed must be a finite speed > 0 r/min, got {rpm}");
+    }
+    let unit = match args.unit.as_deref() {
+        Some("g") => Unit::G,
+        Some("m/s2") | Some("m/s^2") => Unit::MetersPerSecondSquared,
+        Some(other) => bail!("--unit must be g or m/s2, got `{other}`"),
+        None => match channel.unit {
+            crate::io::Unit::G => Unit::G,
+            crate::io::Unit::MetersPerSecond2 => Unit::MetersPerSecondSquared,
+            crate::io::Unit::Unknown => bail!(
+                "the unit of channel {} is not stated in the file: pass --unit g|m/s2",
+                channel.name
+            ),
+        },
+    };
+    Ok(Input {
+        samples: channel.samples.clone(),
+        fs,
+        unit,
+        shaft_hz: rpm / 60.0,
+        channel: channel.name.clone(),
+    })
+}
+
+/// The analysis settings the options ask for.
+pub fn config_of(args: &DiagnoseArgs) -> AnalysisConfig {
+    AnalysisConfig {
+        band: match args.band {
+            Some((low_hz, high_hz)) => BandChoice::Fixed { low_hz, high_hz },
+            None => BandChoice::Kurtogram,
+        },
+        prewhiten: !args.no_prewhiten,
+        ..AnalysisConfig::default()
+    }
+}
+
+pub fn run(args: &DiagnoseArgs) -> Result<()> {
+    let bearing = Catalog::builtin().get(&args.bearing)?;
+    let input = load_input(args)?;
+    let config = config_of(args);
+    let d = diagnosis::analyze(
+        &input.samples,
+        input.fs,
+        input.unit,
+        input.shaft_hz,
+        bearing,
+        &config,
+        None,
+    )
+    .with_context(|| format!("diagnosing {} ({})", args.file.display(), input.channel))?;
+    if let Some(path) = &args.plot {
+        super::diagnose_plot::plot(path, &d, &input, &config)?;
+    }
+    if args.json {
+        let mut v = serde_json::to_value(&d)?;
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("file".into(), args.file.display().to_string().into());
+            obj.insert("channel".into(), input.channel.clone().into());
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print_text(&d, &input);
+    }
+    Ok(())
+}
+
+fn print_text(d: &Diagnosis, input: &Input) {
+    println!(
+        "{} channel {} at {:.0} Hz, shaft {:.3} Hz ({:.0} r/min)",
+        d.bearing,
+        input.channel,
+        d.fs_hz,
+        d.shaft_hz,
+        d.shaft_hz * 60.0
+    );
+    let fault = match d.fault {
+        Fault::None => "none".to_string(),
+        f => serde_json::to_value(f)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default(),
+    };
+    println!(
+        "fault: {fault}  confidence {:.2}  ({})",
+        d.confidence, d.reason
+    );
+    for p in &d.paths {
+        println!(
+            "  {:<18} band {:>6.0}-{:<6.0} Hz: {:?} ({:.2}) {}",
+            p.name,
+            p.band_hz[0],
+            p.band_hz[1],
+            p.verdict.fault,
+            p.verdict.confidence,
+            p.verdict.reason
+        );
+    }
+    println!("families ({}):", d.primary_path);
+    for f in &d.families {
+        println!(
+            "  {:<10} expected {:8.2} Hz  found {:8.2} Hz  slip {:.4}  snr {:5.1} dB  harmonics {:?}{}",
+            f.family.name(),
+            f.expected_hz,
+            f.found_hz,
+            f.slip,
+            f.snr_db,
+            f.harmonics,
+            if f.detected { "  DETECTED" } else { "" }
+        );
+    }
+    let l = &d.levels;
+    println!(
+        "levels: a_rms {:.3} m/s^2, v_rms {:.3} mm/s (ISO zone {:?}), crest {:.2}, kurtosis {:.2}",
+        l.acceleration_rms_m_s2, l.velocity_rms_mm_s, l.iso_zone, l.crest_factor, l.kurtosis
+    );
+    let s = &d.severity;
+    println!(
+        "severity: index {:.2}, level {:?}, equivalent defect {} ({})",
+        s.index,
+        s.level,
+        s.equivalent_defect_um
+            .map_or("n/a".to_string(), |v| format!("{v:.0} um")),
+        if s.calibrated {
+            "calibrated"
+        } else {
+            "relative"
+        }
+    );
+}

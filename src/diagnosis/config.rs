@@ -1,0 +1,109 @@
+//! Settings of the diagnosis chain. Every default is derived from physics or from
+//! noise statistics (see the module doc of [`crate::diagnosis`]), none from the recordings.
+
+use serde::{Deserialize, Serialize};
+
+/// Unit of the input samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unit {
+    /// Standard gravity, 9.80665 m/s^2 (CWRU and MFPT files are in g).
+    G,
+    /// SI acceleration.
+    MetersPerSecondSquared,
+}
+
+impl Unit {
+    /// Factor that turns a sample in this unit into m/s^2.
+    pub fn to_m_s2(self) -> f64 {
+        match self {
+            Unit::G => 9.80665,
+            Unit::MetersPerSecondSquared => 1.0,
+        }
+    }
+}
+
+/// ISO 10816-3 machine group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MachineGroup {
+    /// Group 1: large machines, 300 kW - 50 MW.
+    Large,
+    /// Group 2: medium machines, 15 - 300 kW.
+    Medium,
+}
+
+/// ISO 10816-3 foundation class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Support {
+    Rigid,
+    Flexible,
+}
+
+/// How the demodulation band is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum BandChoice {
+    /// The fast kurtogram's most impulsive band.
+    Kurtogram,
+    /// A fixed band [low_hz, high_hz].
+    Fixed { low_hz: f64, high_hz: f64 },
+}
+
+/// Settings of [`crate::diagnosis::analyze`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AnalysisConfig {
+    /// Harmonics of each family's fundamental searched (1..=harmonics).
+    pub harmonics: u32,
+    /// Common slip factor range searched per family (all lines scale together).
+    pub slip_min: f64,
+    pub slip_max: f64,
+    /// False-alarm probability of a whole search (all families, slips and harmonics)
+    /// on Gaussian noise, per processing path.
+    pub false_alarm: f64,
+    /// Half-width of the window searched around a predicted harmonic, in bins.
+    pub line_halfwidth_bins: usize,
+    /// Half-width of the local noise-floor window around a line [Hz] (at least 20 bins).
+    pub floor_halfwidth_hz: f64,
+    /// Mains frequencies whose harmonics are look-alikes and are masked [Hz].
+    pub mains_hz: Vec<f64>,
+    /// Relative tolerance for a line to be taken as a shaft harmonic k x f_r.
+    pub shaft_tolerance: f64,
+    /// Ratio (second family score / best) above which the choice is ambiguous -> none.
+    pub max_score_ratio: f64,
+    /// Demodulation band choice (kurtogram unless the user fixes it).
+    pub band: BandChoice,
+    /// Cepstral pre-whitening paths (M2, and M3 on the whitened signal).
+    pub prewhiten: bool,
+    /// ISO 10816-3 machine group and support for the zone.
+    pub machine_group: MachineGroup,
+    pub support: Support,
+    /// Calibration gain: equivalent defect uses measured amplitude x gain against the
+    /// model curve. `None`: the size is relative (`calibrated: false`).
+    pub calibration_gain: Option<f64>,
+    /// Calibrated equivalent defect size that counts as the error level [m].
+    pub error_defect_m: f64,
+}
+
+impl Default for AnalysisConfig {
+    fn default() -> Self {
+        AnalysisConfig {
+            harmonics: 4,
+            slip_min: 0.97,
+            slip_max: 1.03,
+            false_alarm: 1e-3,
+            line_halfwidth_bins: 1,
+            floor_halfwidth_hz: 10.0,
+            mains_hz: vec![50.0, 60.0],
+            shaft_tolerance: 0.003,
+            max_score_ratio: 0.5,
+            band: BandChoice::Kurtogram,
+            prewhiten: true,
+            machine_group: MachineGroup::Medium,
+            support: Support::Rigid,
+            calibration_gain: None,
+            error_defect_m: 0.5e-3,
+        }
+    }
+}

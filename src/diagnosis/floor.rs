@@ -1,0 +1,162 @@
+//! The envelope spectrum normalised by its local noise floor, with look-alike bins masked.
+//!
+//! For Gaussian noise the bins of a squared-envelope spectrum are, to a good
+//! approximation, complex Gaussian: their power |X|^2 is exponential (chi-square with 2
+//! degrees of freedom), P(|X|^2 > T x mean) = exp(-T). The mean is estimated robustly as
+//! median / ln 2 over a window around the bin that leaves out the bin's neighbourhood
+//! (so that the line being tested does not raise its own floor) and the masked bins.
+
+use crate::dsp::Spectrum;
+
+/// Bins excluded from the floor on either side of the tested bin (beyond the line window).
+const FLOOR_GUARD_BINS: usize = 3;
+/// Smallest floor half-window in bins (a median of fewer bins is too noisy).
+const FLOOR_MIN_BINS: usize = 20;
+
+/// Power-to-floor ratios of an envelope spectrum.
+#[derive(Debug, Clone)]
+pub struct NormalizedSpectrum {
+    /// Bin spacing [Hz].
+    pub step_hz: f64,
+    /// |X|^2 / mean floor power, per bin (0 for masked bins and beyond `max_hz`).
+    pub z: Vec<f64>,
+    /// Floor amplitude (sqrt of mean floor power) per bin, in the spectrum's unit.
+    pub floor_amplitude: Vec<f64>,
+    /// Bins masked as look-alikes (shaft harmonics, mains harmonics).
+    pub masked: Vec<bool>,
+}
+
+impl NormalizedSpectrum {
+    /// Normalise `spectrum` (amplitudes, uniform axis from 0 Hz) up to `max_hz`, the floor
+    /// window being `floor_halfwidth_hz` either side (at least 20 bins), excluding
+    /// `exclude_bins` + 3 bins around the tested bin and every masked bin.
+    pub fn new(
+        spectrum: &Spectrum,
+        max_hz: f64,
+        floor_halfwidth_hz: f64,
+        exclude_bins: usize,
+        masked: Vec<bool>,
+    ) -> NormalizedSpectrum {
+        let n = spectrum.values.len();
+        let step = spectrum.step_hz;
+        let power: Vec<f64> = spectrum.values.iter().map(|a| a * a).collect();
+        let last = ((max_hz / step).ceil() as usize).min(n.saturating_sub(1));
+        let half = ((floor_halfwidth_hz / step).round() as usize).max(FLOOR_MIN_BINS);
+        let guard = exclude_bins + FLOOR_GUARD_BINS;
+        let mut z = vec![0.0; n];
+        let mut floor_amplitude = vec![0.0; n];
+        let mut window: Vec<f64> = Vec::with_capacity(2 * half);
+        let is_masked = |i: usize| masked.get(i).copied().unwrap_or(false);
+        for i in 1..=last {
+            window.clear();
+            let lo = i.saturating_sub(half).max(1);
+            let hi = (i + half).min(n.saturating_sub(1));
+            window.extend(
+                (lo..=hi)
+                    .filter(|&j| j.abs_diff(i) > guard && !is_masked(j))
+                    .filter_map(|j| power.get(j).copied()),
+            );
+            if window.len() < FLOOR_MIN_BINS {
+                continue;
+            }
+            let mid = window.len() / 2;
+            let (_, median, _) = window.select_nth_unstable_by(mid, f64::total_cmp);
+            let mean = *median / std::f64::consts::LN_2;
+            if mean > 0.0 && mean.is_finite() {
+                floor_amplitude[i] = mean.sqrt();
+                if !is_masked(i) {
+                    z[i] = power[i] / mean;
+                }
+            }
+        }
+        NormalizedSpectrum {
+            step_hz: step,
+            z,
+            floor_amplitude,
+            masked,
+        }
+    }
+
+    /// The largest ratio in the bins `centre - half ..= centre + half` (unmasked only):
+    /// (bin, ratio), or `None` when the window holds no usable bin.
+    pub fn window_max(&self, centre_hz: f64, half: usize) -> Option<(usize, f64)> {
+        let c = (centre_hz / self.step_hz).round();
+        if !(c.is_finite() && c >= 1.0) {
+            return None;
+        }
+        let c = c as usize;
+        let lo = c.saturating_sub(half).max(1);
+        let hi = (c + half).min(self.z.len().saturating_sub(1));
+        (lo..=hi)
+            .filter(|&i| !self.masked.get(i).copied().unwrap_or(false))
+            .map(|i| (i, self.z.get(i).copied().unwrap_or(0.0)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+/// Mask of look-alike bins: every k x f_r (k >= 1) within `shaft_tolerance` (relative, at
+/// least one bin) and every k x mains within max(2 bins, 0.3 Hz), up to `max_hz`.
+pub fn lookalike_mask(
+    n_bins: usize,
+    step_hz: f64,
+    max_hz: f64,
+    shaft_hz: f64,
+    shaft_tolerance: f64,
+    mains_hz: &[f64],
+) -> Vec<bool> {
+    let mut mask = vec![false; n_bins];
+    let mut mark = |centre: f64, half_hz: f64| {
+        let lo = ((centre - half_hz) / step_hz).round().max(0.0) as usize;
+        let hi = ((centre + half_hz) / step_hz).round().max(0.0) as usize;
+        for m in mask.iter_mut().take(hi.saturating_add(1)).skip(lo) {
+            *m = true;
+        }
+    };
+    if shaft_hz > 0.0 {
+        let mut k = 1.0;
+        while k * shaft_hz <= max_hz {
+            let f = k * shaft_hz;
+            mark(f, (shaft_tolerance * f).max(step_hz));
+            k += 1.0;
+        }
+    }
+    for &mains in mains_hz.iter().filter(|m| **m > 0.0) {
+        let mut k = 1.0;
+        while k * mains <= max_hz {
+            mark(k * mains, (2.0 * step_hz).max(0.3));
+            k += 1.0;
+        }
+    }
+    mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_line_stands_out_of_its_own_floor() {
+        // Flat floor of power 1 (amplitude 1) with a line of power 100 at bin 200.
+        let mut values = vec![1.0; 1000];
+        values[200] = 10.0;
+        let s = Spectrum {
+            start_hz: 0.0,
+            step_hz: 0.5,
+            values,
+        };
+        let ns = NormalizedSpectrum::new(&s, 400.0, 10.0, 1, vec![false; 1000]);
+        let (bin, z) = ns.window_max(100.0, 1).unwrap();
+        assert_eq!(bin, 200);
+        assert!((z - 100.0 * std::f64::consts::LN_2).abs() < 1e-9, "{z}");
+        assert!((ns.z[300] - std::f64::consts::LN_2).abs() < 1e-9);
+    }
+
+    #[test]
+    fn shaft_and_mains_harmonics_are_masked() {
+        let m = lookalike_mask(2000, 0.1, 190.0, 29.95, 0.003, &[60.0]);
+        assert!(m[(29.95 / 0.1_f64).round() as usize]);
+        assert!(m[(5.0 * 29.95 / 0.1_f64).round() as usize]);
+        assert!(m[1200]);
+        assert!(!m[(162.18 / 0.1_f64).round() as usize]);
+    }
+}

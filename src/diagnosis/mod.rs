@@ -1,0 +1,78 @@
+//! Bearing fault diagnosis: fault-family search on envelope spectra, classification with
+//! a confidence, overall levels (ISO 10816-3) and severity.
+//!
+//! One entry point, [`analyze`], used by `bearing diagnose` and by the monitor node.
+//!
+//! # The chain
+//! 1. Overall levels of the acceleration (m/s^2): RMS, velocity RMS 10-1000 Hz, crest
+//!    factor, kurtosis, ISO 10816-3 zone.
+//! 2. Up to three processing paths (Smith & Randall 2015): M1 the raw signal, M2 the
+//!    cepstrally pre-whitened signal, both demodulated over a broad band above the fault
+//!    lines; M3 the (pre-whitened) signal demodulated in the fast kurtogram's band, or in
+//!    the user's band. Each gives a squared-envelope spectrum (SES).
+//! 3. Per path: the SES power is divided by its local floor (median / ln 2 over a window
+//!    that leaves out the tested line and the masked look-alikes: shaft harmonics k x f_r,
+//!    mains harmonics). For Gaussian noise this ratio z is ~exponential: P(z > T) = e^-T.
+//! 4. Per family (BPFI, BPFO, 2xBSF, FTF) one common slip factor is searched; harmonics
+//!    1..K and the family's sidebands (inner race +-f_r, +-2 f_r; ball +-FTF and odd BSF
+//!    multiples) are read at that slip.
+//! 5. Thresholds come from the statistics, not from recordings: `single` = ln(cells / alpha)
+//!    with cells = every bin swept by every harmonic of every family over the slip range;
+//!    `pair` = ln(m) + 0.5 ln(families x slips x line pairs / alpha), so that two lines of
+//!    one family at one slip are a false alarm with probability alpha.
+//! 6. Harmonic consistency per family (see [`decision::judge_family`]), lines claimed by
+//!    two families weigh 0.5, a margin between the best and the second family, stricter
+//!    rules for ball and cage, then agreement across the paths ([`decision::combine_paths`]):
+//!    two paths naming different faults give `none`.
+//! 7. Severity (see [`severity`]): ok < 0.5 <= warn < 0.75 <= error.
+
+pub mod config;
+pub mod decision;
+pub mod families;
+pub mod floor;
+pub mod levels;
+pub mod search;
+pub mod severity;
+
+mod chain;
+mod report;
+
+pub use chain::analyze;
+pub use config::{AnalysisConfig, BandChoice, MachineGroup, Support, Unit};
+pub use decision::Fault;
+pub use families::FaultFamily;
+pub use levels::{IsoZone, OverallLevels};
+pub use report::{Diagnosis, Expectation, FamilyReport, PathReport};
+pub use severity::{DefectCurve, Level, Severity};
+
+use thiserror::Error;
+
+/// Why a block could not be diagnosed.
+#[derive(Debug, Error, PartialEq)]
+pub enum DiagnosisError {
+    #[error("shaft speed must be finite and > 0 Hz, got {0} Hz")]
+    BadShaftSpeed(f64),
+    #[error(
+        "{family} fundamental {hz:.1} Hz (x slip {slip}) is above the envelope limit \
+         {limit_hz:.1} Hz at fs = {fs} Hz: wrong fs or speed?"
+    )]
+    AboveNyquist {
+        family: &'static str,
+        hz: f64,
+        slip: f64,
+        limit_hz: f64,
+        fs: f64,
+    },
+    #[error("invalid analysis settings: {0}")]
+    BadConfig(String),
+    #[error(
+        "band {low_hz}-{high_hz} Hz is too narrow for the fault lines (needs > {need_hz:.0} Hz)"
+    )]
+    BandTooNarrow {
+        low_hz: f64,
+        high_hz: f64,
+        need_hz: f64,
+    },
+    #[error(transparent)]
+    Dsp(#[from] crate::dsp::DspError),
+}
