@@ -11,32 +11,41 @@ use super::{check_signal, fft, DspError};
 /// its phase kept (DC set to zero), then scaled to the RMS of the input (mean
 /// removed), so that levels stay comparable. Bins with |X| below 1e-12 of the largest
 /// are set to zero instead of being amplified. A constant input gives zeros.
+///
+/// Block edges: the FFT sees the block as one period, and the wrap-around jump of any
+/// tone not on a bin centre would become, once whitened, an impulse at both ends of
+/// the block (measured on a 1 s block with shaft tones: 2 % of the energy in the first
+/// 100 samples, and a spurious spectral kurtosis of 3.8 in the lowest kurtogram band).
+/// So the block is whitened as its symmetric extension [x, reversed x] (no jump at
+/// either join) and the first half is returned: 0.5 % of the energy left in the first
+/// 100 samples (the fair share is 0.4 %), low-band kurtosis 0.2. Cost: one forward and
+/// one inverse real FFT of 2 n.
 pub fn cepstral_prewhiten(signal: &[f64]) -> Result<Vec<f64>, DspError> {
     check_signal(signal, 1.0, 4)?;
     let n = signal.len();
     let mean = signal.iter().sum::<f64>() / n as f64;
     let rms = (signal.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
-    let mut bins = fft::rfft(signal);
-    let largest = bins.iter().skip(1).map(|c| c.norm()).fold(0.0, f64::max);
-    if largest == 0.0 {
+    if rms == 0.0 {
         return Ok(vec![0.0; n]);
     }
+    let extended: Vec<f64> = signal.iter().chain(signal.iter().rev()).copied().collect();
+    let mut bins = fft::rfft(&extended);
+    let largest = bins.iter().skip(1).map(|c| c.norm()).fold(0.0, f64::max);
     let floor = 1e-12 * largest;
-    let mut kept = 0.0_f64;
     for (k, c) in bins.iter_mut().enumerate() {
         let mag = c.norm();
         if k == 0 || mag <= floor {
             *c = fft::Complex64::new(0.0, 0.0);
         } else {
             *c /= mag;
-            let single = n % 2 == 0 && k == n / 2;
-            kept += if single { 1.0 } else { 2.0 };
         }
     }
-    // Parseval: sum x_w^2 = kept / n, so rms(x_w) = sqrt(kept) / n.
-    let scale = rms * n as f64 / kept.sqrt();
-    let mut out = fft::irfft(&bins, n);
-    out.iter_mut().for_each(|v| *v *= scale);
+    let mut out = fft::irfft(&bins, 2 * n);
+    out.truncate(n);
+    let out_mean = out.iter().sum::<f64>() / n as f64;
+    let out_rms = (out.iter().map(|v| (v - out_mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    let scale = if out_rms > 0.0 { rms / out_rms } else { 0.0 };
+    out.iter_mut().for_each(|v| *v = (*v - out_mean) * scale);
     Ok(out)
 }
 
@@ -89,6 +98,23 @@ mod tests {
         let mean = x.iter().sum::<f64>() / n as f64;
         let x0: Vec<f64> = x.iter().map(|v| v - mean).collect();
         assert!((rms(&xw) / rms(&x0) - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn block_edges_get_no_spurious_impulse() {
+        // a strong off-bin shaft tone (40 dB over the noise): whitened without the
+        // symmetric extension, 26 % of the energy lands in the first 100 samples
+        let (fs, n) = (25_600.0, 25_600);
+        let x = sum(&[&tone(n, fs, 29.5, 10.0, 0.3), &white_noise(n, 0.1, 2)]);
+        let y = cepstral_prewhiten(&x).unwrap();
+        let total: f64 = y.iter().map(|v| v * v).sum();
+        for edge in [&y[..100], &y[n - 100..]] {
+            let share = edge.iter().map(|v| v * v).sum::<f64>() / total;
+            assert!(
+                share < 0.012,
+                "edge energy share {share} (fair share 0.0039)"
+            );
+        }
     }
 
     #[test]

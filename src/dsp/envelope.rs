@@ -73,14 +73,60 @@ pub fn squared_envelope(
 ///
 /// For the AM signal (1 + m cos 2 pi fm t) cos 2 pi fc t the squared envelope is
 /// 1 + m^2/2 + 2 m cos(2 pi fm t) + (m^2/2) cos(4 pi fm t): lines 2m at fm, m^2/2 at 2 fm.
+///
+/// Same values as `spectrum_of_envelope(&squared_envelope(..))`, computed at a reduced
+/// rate: the band is shifted to baseband, and as the windowed squared envelope is
+/// band-limited to the band's width (+1 bin for the Hann window), M >= 2 K + 3 samples
+/// over the block (K = bins in the band) represent it exactly. Cost: one real FFT of n
+/// and two of about 2 K.
 pub fn envelope_spectrum(
     signal: &[f64],
     fs: f64,
     band_hz: (f64, f64),
 ) -> Result<Spectrum, DspError> {
-    let env = squared_envelope(signal, fs, band_hz)?;
-    let mask = BandMask::new(band_hz, fs, signal.len())?;
-    spectrum_of_envelope(&env, fs, mask.support_hz())
+    check_signal(signal, fs, 4)?;
+    let n = signal.len();
+    let mask = BandMask::new(band_hz, fs, n)?;
+    let range = mask.bin_range(fs, n);
+    let df = fs / n as f64;
+    let keep = (mask.support_hz() / df).floor() as usize + 1;
+    let m = smooth_size((2 * range.len() + 3).max(2 * keep));
+    if m >= n {
+        let env = squared_envelope(signal, fs, band_hz)?;
+        return spectrum_of_envelope(&env, fs, mask.support_hz());
+    }
+    let bins = fft::rfft(signal);
+    let mut z = vec![Complex64::new(0.0, 0.0); m];
+    for (slot, k) in z.iter_mut().zip(range) {
+        let single = k == 0 || (n % 2 == 0 && k == n / 2);
+        let g = mask.gain(k as f64 * df) * if single { 1.0 } else { 2.0 };
+        *slot = bins[k] * g;
+    }
+    // unnormalised M-point inverse / n: the full-rate analytic signal at t = i n / M
+    fft::complex_inverse(m).process(&mut z);
+    let scale = 1.0 / (n as f64 * n as f64);
+    let env: Vec<f64> = z.iter().map(|c| c.norm_sqr() * scale).collect();
+    // M-point DFT = (M / n) x n-point DFT, and the Hann sum is M / 2 instead of n / 2:
+    // the amplitude scaling of spectrum_of_envelope holds unchanged, with step fs / n.
+    let mut spectrum = spectrum_of_envelope(&env, df * m as f64, mask.support_hz())?;
+    spectrum.step_hz = df;
+    spectrum.values.truncate(keep);
+    Ok(spectrum)
+}
+
+/// Smallest 2^a 3^b 5^c >= `n` (fast FFT sizes).
+fn smooth_size(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&c| {
+            let mut r = c;
+            for p in [2, 3, 5] {
+                while r % p == 0 {
+                    r /= p;
+                }
+            }
+            r == 1
+        })
+        .unwrap_or(n)
 }
 
 /// Amplitude spectrum (Hann, mean removed, amplitude-correct) of an envelope (or any
@@ -89,11 +135,11 @@ pub fn spectrum_of_envelope(envelope: &[f64], fs: f64, max_hz: f64) -> Result<Sp
     check_signal(envelope, fs, 4)?;
     let n = envelope.len();
     let mean = envelope.iter().sum::<f64>() / n as f64;
-    let w = Window::Hann.coefficients(n);
-    let gain: f64 = w.iter().sum();
+    let table = Window::Hann.table(n);
+    let gain = table.sum;
     let windowed: Vec<f64> = envelope
         .iter()
-        .zip(&w)
+        .zip(&table.coefficients)
         .map(|(e, w)| (e - mean) * w)
         .collect();
     let bins = fft::rfft(&windowed);
@@ -189,6 +235,28 @@ mod tests {
             s.max_hz()
         );
         assert!(s.values[s.bin(300.0)] < 0.02);
+    }
+
+    #[test]
+    fn reduced_rate_envelope_spectrum_equals_the_full_rate_one() {
+        let (fs, n) = (25_600.0, 25_600);
+        let x = sum(&[
+            &am(n, fs, 6100.3, 91.7, 0.3),
+            &white_noise(n, 0.2, 8),
+            &tone(n, fs, 1234.5, 1.0, 0.0),
+        ]);
+        for band in [(5800.0, 6400.0), (0.0, 3000.0), (11_000.0, 12_800.0)] {
+            let fast = envelope_spectrum(&x, fs, band).unwrap();
+            let env = squared_envelope(&x, fs, band).unwrap();
+            let mask = BandMask::new(band, fs, n).unwrap();
+            let full = spectrum_of_envelope(&env, fs, mask.support_hz()).unwrap();
+            assert_eq!(fast.values.len(), full.values.len(), "{band:?}");
+            assert_eq!(fast.step_hz, full.step_hz);
+            let peak = full.values.iter().copied().fold(0.0, f64::max);
+            for (a, b) in fast.values.iter().zip(&full.values) {
+                assert!((a - b).abs() < 1e-9 * peak, "{band:?}: {a} vs {b}");
+            }
+        }
     }
 
     #[test]

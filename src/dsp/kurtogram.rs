@@ -25,7 +25,7 @@ use std::f64::consts::{PI, TAU};
 /// Samples skipped at the start of each band (length of h, as in the reference).
 const SKIP: usize = 17;
 /// Output block length of the filter loops (keeps the working set in L1/L2 cache).
-const BLOCK: usize = 1024;
+const BLOCK: usize = 512;
 
 /// One (level, band) cell of the kurtogram.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -359,9 +359,33 @@ impl Polyphase {
     }
 
     /// y[m] = sum_k taps[k] x[D m + D - 1 - k] for m < len / D (MATLAB's
-    /// filter(taps, 1, x) kept at D, 2D, 3D, ... in 1-based indices).
+    /// filter(taps, 1, x) kept at D, 2D, 3D, ... in 1-based indices). Runs the
+    /// AVX2 + FMA build of the loop when the CPU has them (checked at run time).
     fn filter(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        let (d, m_total) = (self.d as isize, self.outputs.min(y_re.len()));
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+            unsafe { self.filter_avx2_fma(taps, y_re, y_im) };
+            return;
+        }
+        self.filter_with::<false>(taps, y_re, y_im);
+    }
+
+    /// [`Self::filter_with`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn filter_avx2_fma(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+        self.filter_with::<true>(taps, y_re, y_im);
+    }
+
+    /// The filter loop: per block of outputs, one contiguous complex multiply-add per
+    /// tap (vectorises); `FMA` uses fused multiply-adds.
+    #[inline(always)]
+    fn filter_with<const FMA: bool>(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+        let (d, m_total) = (
+            self.d as isize,
+            self.outputs.min(y_re.len()).min(y_im.len()),
+        );
         y_re[..m_total].fill(0.0);
         y_im[..m_total].fill(0.0);
         for start in (0..m_total).step_by(BLOCK) {
@@ -377,8 +401,13 @@ impl Polyphase {
                 let (pr, pi) = (&self.re[r][off..off + count], &self.im[r][off..off + count]);
                 let (cr, ci) = (t.re, t.im);
                 for (((yr, yi), &a), &b) in yr.iter_mut().zip(yi.iter_mut()).zip(pr).zip(pi) {
-                    *yr += cr * a - ci * b;
-                    *yi += cr * b + ci * a;
+                    if FMA {
+                        *yr = cr.mul_add(a, (-ci).mul_add(b, *yr));
+                        *yi = cr.mul_add(b, ci.mul_add(a, *yi));
+                    } else {
+                        *yr += cr * a - ci * b;
+                        *yi += cr * b + ci * a;
+                    }
                 }
             }
         }

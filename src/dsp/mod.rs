@@ -31,7 +31,7 @@ pub use levels::{
     ISO_VELOCITY_BAND_HZ,
 };
 pub use peaks::{interpolated_peak, refine_peak, tone_amplitude, Peak};
-pub use spectrum::{amplitude_spectrum, Spectrum, Window};
+pub use spectrum::{amplitude_spectrum, Spectrum, Window, WindowTable};
 pub use welch::{welch, welch_psd, welch_scaled, WelchScaling};
 
 /// Why a signal could not be processed.

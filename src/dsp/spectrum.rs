@@ -2,6 +2,26 @@
 
 use super::{check_signal, fft, DspError};
 use serde::Serialize;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Window coefficients with their sums, made once per (window, length) and thread.
+#[derive(Debug)]
+pub struct WindowTable {
+    /// The coefficients (periodic form).
+    pub coefficients: Vec<f64>,
+    /// Sum of the coefficients (coherent gain times n).
+    pub sum: f64,
+    /// Sum of the squared coefficients (for power / PSD scaling).
+    pub sum_sq: f64,
+}
+
+/// How many window tables each thread keeps (most recently used first).
+const WINDOW_CACHE: usize = 8;
+
+thread_local! {
+    static WINDOWS: RefCell<Vec<(Window, usize, Rc<WindowTable>)>> = const { RefCell::new(Vec::new()) };
+}
 
 /// Data window applied before an FFT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -22,6 +42,29 @@ impl Window {
                 })
                 .collect(),
         }
+    }
+
+    /// The `n` coefficients and their sums, cached per thread (plan once, use many:
+    /// the hot paths call this instead of recomputing n cosines per block).
+    pub fn table(self, n: usize) -> Rc<WindowTable> {
+        WINDOWS.with(|cache| {
+            let mut cache = cache.borrow_mut();
+            if let Some(i) = cache.iter().position(|(w, len, _)| *w == self && *len == n) {
+                let entry = cache.remove(i);
+                let table = entry.2.clone();
+                cache.insert(0, entry);
+                return table;
+            }
+            let coefficients = self.coefficients(n);
+            let table = Rc::new(WindowTable {
+                sum: coefficients.iter().sum(),
+                sum_sq: coefficients.iter().map(|c| c * c).sum(),
+                coefficients,
+            });
+            cache.insert(0, (self, n, table.clone()));
+            cache.truncate(WINDOW_CACHE);
+            table
+        })
     }
 }
 
@@ -66,9 +109,13 @@ impl Spectrum {
 pub fn amplitude_spectrum(signal: &[f64], fs: f64, window: Window) -> Result<Spectrum, DspError> {
     check_signal(signal, fs, 2)?;
     let n = signal.len();
-    let w = window.coefficients(n);
-    let gain: f64 = w.iter().sum();
-    let windowed: Vec<f64> = signal.iter().zip(&w).map(|(x, w)| x * w).collect();
+    let table = window.table(n);
+    let gain = table.sum;
+    let windowed: Vec<f64> = signal
+        .iter()
+        .zip(&table.coefficients)
+        .map(|(x, w)| x * w)
+        .collect();
     let bins = fft::rfft(&windowed);
     let values = bins
         .iter()

@@ -76,7 +76,8 @@ pub fn welch_scaled(
     let n = segment_len;
     let hop = ((n as f64 * (1.0 - overlap)).round() as usize).clamp(1, n);
     let segments = 1 + (signal.len() - n) / hop;
-    let w = window.coefficients(n);
+    let table = window.table(n);
+    let w = &table.coefficients;
     let plan = fft::real_forward(n);
     let mut buf = plan.make_input_vec();
     let mut bins = plan.make_output_vec();
@@ -85,7 +86,7 @@ pub fn welch_scaled(
     for s in 0..segments {
         let seg = &signal[s * hop..s * hop + n];
         let mean = seg.iter().sum::<f64>() / n as f64;
-        for ((b, x), w) in buf.iter_mut().zip(seg).zip(&w) {
+        for ((b, x), w) in buf.iter_mut().zip(seg).zip(w) {
             *b = (x - mean) * w;
         }
         plan.process_with_scratch(&mut buf, &mut bins, &mut scratch)
@@ -95,14 +96,8 @@ pub fn welch_scaled(
         }
     }
     let scale_all = match scaling {
-        WelchScaling::Amplitude => {
-            let gain: f64 = w.iter().sum();
-            1.0 / (gain * gain)
-        }
-        WelchScaling::Psd => {
-            let energy: f64 = w.iter().map(|v| v * v).sum();
-            1.0 / (fs * energy)
-        }
+        WelchScaling::Amplitude => 1.0 / (table.sum * table.sum),
+        WelchScaling::Psd => 1.0 / (fs * table.sum_sq),
     } / segments as f64;
     let last = bins.len() - 1;
     let values = power
