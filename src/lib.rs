@@ -8,6 +8,8 @@
 
 pub mod bearing;
 pub mod cli;
+pub mod diagnosis;
 pub mod dsp;
+pub mod io;
 pub mod monitor;
 pub mod ros;
