@@ -9,3 +9,4 @@
 pub mod bearing;
 pub mod cli;
 pub mod dsp;
+pub mod model;

@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Kinematic fault frequencies (BPFI, BPFO, BSF, FTF) of a catalog bearing.
     Faults(cli::faults::FaultsArgs),
+    /// Run the bearing defect model; report the expected lines, plot, CSV.
+    Simulate(cli::simulate::SimulateArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -27,6 +29,7 @@ fn main() -> std::process::ExitCode {
         .init();
     let result = match Cli::parse().command {
         Command::Faults(args) => cli::faults::run(&args),
+        Command::Simulate(args) => cli::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,0 +1,80 @@
+//! Model benchmarks: right-hand side cost (criterion) and real-time factors of whole
+//! runs (printed: simulated seconds per wall-clock and per CPU second).
+//!
+//! `cargo bench --bench model` (all), `cargo bench --bench model -- realtime` (figures only).
+
+use bearing_monitor::bearing::Catalog;
+use bearing_monitor::model::dynamics::BearingDynamics;
+use bearing_monitor::model::integrate::OdeSystem;
+use bearing_monitor::model::{simulate, DefectSpec, ModelConfig, ModelKind, Simulation};
+use criterion::Criterion;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// CPU time of this thread [s] (Linux schedstat; falls back to NaN elsewhere).
+fn thread_cpu_s() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+fn case(id: &str, rpm: f64, model: ModelKind) -> (bearing_monitor::bearing::Bearing, ModelConfig) {
+    let b = Catalog::builtin().get(id).expect("catalog id").clone();
+    let mut c = ModelConfig::at(rpm, 50.0);
+    c.model = model;
+    c.defect = Some(DefectSpec::with_amplitude(4.6764e-6));
+    (b, c)
+}
+
+const CASES: [(&str, f64); 2] = [("DFM-85", 900.0), ("SKF-6205", 1797.0)];
+
+fn realtime() {
+    println!("real-time factors (1 s recorded + 0.05 s transient, defect Ra = 4.6764 um, 50 N):");
+    for (id, rpm) in CASES {
+        for model in [ModelKind::Full, ModelKind::Reduced] {
+            let (b, c) = case(id, rpm, model);
+            let simulated = c.output.duration_s + c.output.transient_s;
+            let (w0, c0) = (Instant::now(), thread_cpu_s());
+            let r = simulate(&b, &c).expect("simulation");
+            let (wall, cpu) = (w0.elapsed().as_secs_f64(), thread_cpu_s() - c0);
+            println!(
+                "  {id:9} {rpm:6} r/min {model:?}: {:8} steps, {:8} rhs, wall {wall:.3} s -> {:6.1} x, cpu {cpu:.3} s -> {:6.1} x",
+                r.stats.steps,
+                r.stats.rhs_evaluations,
+                simulated / wall,
+                simulated / cpu
+            );
+        }
+    }
+}
+
+fn rhs_cost(crit: &mut Criterion) {
+    for (id, rpm) in CASES {
+        for model in [ModelKind::Full, ModelKind::Reduced] {
+            let (b, c) = case(id, rpm, model);
+            let sim = Simulation::new(&b, &c).expect("model");
+            let y = sim.state().to_vec();
+            let dynamics: &BearingDynamics = sim.dynamics();
+            let mut dy = vec![0.0; y.len()];
+            let mut t = 0.0;
+            crit.bench_function(&format!("rhs {id} {model:?}"), |bench| {
+                bench.iter(|| {
+                    t += 1e-6;
+                    dynamics.rhs(black_box(t), black_box(&y), &mut dy);
+                    black_box(dy[2]);
+                })
+            });
+        }
+    }
+}
+
+fn main() {
+    realtime();
+    if std::env::args().any(|a| a == "realtime") {
+        return;
+    }
+    let mut crit = Criterion::default().configure_from_args();
+    rhs_cost(&mut crit);
+    crit.final_summary();
+}

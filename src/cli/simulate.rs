@@ -1,0 +1,335 @@
+//! `bearing simulate`: run the defect model for a catalog bearing and report the
+//! expected lines (JSON or a table), optionally a spectrum plot and a CSV time series.
+
+use crate::bearing::Catalog;
+use crate::cli::plot::{spectrum_panels, Marker, SpectrumPanel};
+use crate::dsp::{amplitude_spectrum, refine_peak, Window};
+use crate::model::{
+    expected_lines, simulate_with_progress, DefectSpec, HousingParams, IntegratorConfig,
+    ModelConfig, ModelKind, Response,
+};
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    Full,
+    Reduced,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum IntegratorArg {
+    Rk4,
+    Dopri5,
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// Bearing id from the catalog, e.g. DFM-85 or SKF-6205.
+    #[arg(long)]
+    pub bearing: String,
+    /// Shaft speed [r/min].
+    #[arg(long)]
+    pub rpm: f64,
+    /// Radial load [N].
+    #[arg(long, default_value_t = 50.0)]
+    pub load_n: f64,
+    /// Inner-race defect amplitude Ra [um]; 0 for a healthy bearing.
+    #[arg(long, default_value_t = 0.0)]
+    pub defect_um: f64,
+    /// Number of waves of the defect (default from params/model.yaml).
+    #[arg(long)]
+    pub waves: Option<u32>,
+    /// Recorded duration after the transient [s].
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Output sample rate [Hz].
+    #[arg(long)]
+    pub fs: Option<f64>,
+    #[arg(long, value_enum, default_value_t = ModelArg::Full)]
+    pub model: ModelArg,
+    /// Integrator (default from params/model.yaml).
+    #[arg(long, value_enum)]
+    pub integrator: Option<IntegratorArg>,
+    /// RK4 step [s] (default 2e-6).
+    #[arg(long)]
+    pub step_s: Option<f64>,
+    /// DOPRI5 relative tolerance; the position tolerance is scaled with it.
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// DOPRI5 position tolerance [m] (velocities scale with it; overrides the scaling by --rtol).
+    #[arg(long)]
+    pub atol_m: Option<f64>,
+    /// DOPRI5 maximum step [s].
+    #[arg(long)]
+    pub max_step_s: Option<f64>,
+    /// Add the housing (pedestal + resonator) and report its sensor signal.
+    #[arg(long)]
+    pub housing: bool,
+    /// Harmonics K and sidebands M of the line table.
+    #[arg(long, default_value_t = 3)]
+    pub harmonics: u32,
+    #[arg(long, default_value_t = 2)]
+    pub sidebands: u32,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the spectrum with the expected lines to this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Write the time series to this CSV.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+fn config_from(args: &SimulateArgs) -> Result<ModelConfig> {
+    let mut c = ModelConfig::at(args.rpm, args.load_n);
+    c.model = match args.model {
+        ModelArg::Full => ModelKind::Full,
+        ModelArg::Reduced => ModelKind::Reduced,
+    };
+    if !(args.defect_um.is_finite() && args.defect_um >= 0.0) {
+        bail!("--defect-um must be >= 0, got {}", args.defect_um);
+    }
+    if args.defect_um > 0.0 {
+        let mut d = DefectSpec::with_amplitude(args.defect_um * 1e-6);
+        if let Some(w) = args.waves {
+            d.waves = w;
+        }
+        c.defect = Some(d);
+    }
+    if let Some(t) = args.duration_s {
+        c.output.duration_s = t;
+    }
+    if let Some(fs) = args.fs {
+        c.output.sample_rate_hz = fs;
+    }
+    if args.housing {
+        c.housing = Some(HousingParams::default());
+    }
+    let default_dopri = match ModelConfig::default().integrator {
+        d @ IntegratorConfig::Dopri5 { .. } => d,
+        IntegratorConfig::Rk4 { .. } => IntegratorConfig::Dopri5 {
+            rtol: 1e-6,
+            atol_position_m: 1e-10,
+            max_step_s: 2e-4,
+        },
+    };
+    let method = match (args.integrator, c.integrator) {
+        (Some(IntegratorArg::Rk4), _) => IntegratorConfig::Rk4 { step_s: 2e-6 },
+        (Some(IntegratorArg::Dopri5), _) => default_dopri,
+        (None, current) => current,
+    };
+    c.integrator = match method {
+        IntegratorConfig::Rk4 { step_s } => IntegratorConfig::Rk4 {
+            step_s: args.step_s.unwrap_or(step_s),
+        },
+        IntegratorConfig::Dopri5 {
+            rtol,
+            atol_position_m,
+            max_step_s,
+        } => {
+            // Positions and velocities tighten with the relative tolerance.
+            let r = args.rtol.unwrap_or(rtol);
+            IntegratorConfig::Dopri5 {
+                rtol: r,
+                atol_position_m: args.atol_m.unwrap_or(atol_position_m * r / rtol),
+                max_step_s: args.max_step_s.unwrap_or(max_step_s),
+            }
+        }
+    };
+    Ok(c)
+}
+
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let bearing = Catalog::builtin().get(&args.bearing)?;
+    let config = config_from(args)?;
+    let started = Instant::now();
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent}% ({eta} left)")
+            .context("progress bar template")?,
+    );
+    let mut shown = false;
+    let response = simulate_with_progress(bearing, &config, |f| {
+        if !shown && started.elapsed().as_secs_f64() > 1.0 {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        bar.set_position((f * 1000.0) as u64);
+    })
+    .with_context(|| format!("simulating {} at {} r/min", bearing.id, args.rpm))?;
+    bar.finish_and_clear();
+    let wall_s = started.elapsed().as_secs_f64();
+    let simulated_s = config.output.transient_s + config.output.duration_s;
+    let f = response.frequencies;
+    let signal = response.signals.measured();
+    let fs = response.sample_rate_hz;
+    let lines = expected_lines(
+        signal,
+        fs,
+        f.bpfi_hz,
+        f.shaft_hz,
+        args.harmonics,
+        args.sidebands,
+    )?;
+    let band = |hz: f64| refine_peak(signal, fs, 0.99 * hz, (1.01 * hz).min(fs / 2.0));
+    let bpfo = band(f.bpfo_hz)?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &response)?;
+    }
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "{} {} r/min, {} N, Ra {} um ({:?} model)",
+            bearing.id, args.rpm, args.load_n, args.defect_um, args.model
+        );
+        plot(path, &title, &response, &lines, f.bpfo_hz)?;
+    }
+    let stats = response.stats;
+    if args.json {
+        let out = serde_json::json!({
+            "bearing": bearing.id,
+            "rpm": args.rpm,
+            "load_n": args.load_n,
+            "defect_um": args.defect_um,
+            "model": format!("{:?}", args.model).to_lowercase(),
+            "integrator": config.integrator,
+            "shaft_hz": f.shaft_hz,
+            "bpfi_hz": f.bpfi_hz,
+            "bpfo_hz": f.bpfo_hz,
+            "bpfo_line": {"hz": bpfo.hz, "amplitude": bpfo.amplitude},
+            "lines": lines.iter().map(|l| serde_json::json!({
+                "name": l.name, "hz": l.hz, "measured_hz": l.measured_hz, "amplitude": l.amplitude,
+            })).collect::<Vec<_>>(),
+            "signal": if response.signals.sensor_accel_m_s2.is_empty() { "inner_race_accel_y_m_s2" } else { "sensor_accel_m_s2" },
+            "samples": signal.len(),
+            "sample_rate_hz": fs,
+            "steps": stats.steps,
+            "rejected_steps": stats.rejected,
+            "rhs_evaluations": stats.rhs_evaluations,
+            "simulated_s": simulated_s,
+            "wall_s": wall_s,
+            "realtime_factor": simulated_s / wall_s,
+        });
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        println!(
+            "{} at {} r/min, {} N, Ra = {} um: BPFI {:.3} Hz, f_r {:.3} Hz",
+            bearing.id, args.rpm, args.load_n, args.defect_um, f.bpfi_hz, f.shaft_hz
+        );
+        for l in &lines {
+            println!(
+                "  {:<14} {:9.3} Hz  (read {:9.3} Hz)  {:.4e}",
+                l.name, l.hz, l.measured_hz, l.amplitude
+            );
+        }
+        println!(
+            "  BPFO           {:9.3} Hz  {:.4e}",
+            f.bpfo_hz, bpfo.amplitude
+        );
+        println!(
+            "  {} steps ({} rejected), {} rhs calls, {:.3} s wall, {:.1} x real time",
+            stats.steps,
+            stats.rejected,
+            stats.rhs_evaluations,
+            wall_s,
+            simulated_s / wall_s
+        );
+    }
+    Ok(())
+}
+
+fn write_csv(path: &Path, r: &Response) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+    let s = &r.signals;
+    let housing = !s.sensor_accel_m_s2.is_empty();
+    let mut header = vec![
+        "t_s",
+        "accel_x_m_s2",
+        "accel_y_m_s2",
+        "inner_force_n",
+        "max_ball_load_n",
+    ];
+    if housing {
+        header.push("sensor_accel_m_s2");
+    }
+    w.write_record(&header)?;
+    for i in 0..s.len() {
+        let t = r.start_time_s + i as f64 / r.sample_rate_hz;
+        let mut row = vec![
+            t,
+            s.accel_x_m_s2[i],
+            s.accel_y_m_s2[i],
+            s.inner_force_n[i],
+            s.max_ball_load_n[i],
+        ];
+        if housing {
+            row.push(s.sensor_accel_m_s2[i]);
+        }
+        w.write_record(row.iter().map(|v| format!("{v:.9e}")))?;
+    }
+    w.flush()
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+fn plot(
+    path: &Path,
+    title: &str,
+    r: &Response,
+    lines: &[crate::model::ExpectedLine],
+    bpfo_hz: f64,
+) -> Result<()> {
+    let signal = r.signals.measured();
+    let spectrum = amplitude_spectrum(signal, r.sample_rate_hz, Window::Hann)?;
+    let mut markers: Vec<Marker> = lines
+        .iter()
+        .filter(|l| !l.name.contains("2xFr") || l.name.starts_with("1x"))
+        .map(|l| Marker {
+            label: l.name.clone(),
+            hz: l.hz,
+        })
+        .collect();
+    markers.push(Marker {
+        label: "BPFO".into(),
+        hz: bpfo_hz,
+    });
+    let f = r.frequencies;
+    let harmonic_markers: Vec<Marker> = (1..=20)
+        .map(|k| Marker {
+            label: format!("{k}xBPFI"),
+            hz: f64::from(k) * f.bpfi_hz,
+        })
+        .collect();
+    let wide = (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0);
+    let y_label = if r.signals.sensor_accel_m_s2.is_empty() {
+        "inner race a_y [m/s^2]"
+    } else {
+        "sensor a [m/s^2]"
+    };
+    spectrum_panels(
+        path,
+        &[
+            SpectrumPanel {
+                title: format!("{title}: spectrum up to {:.0} Hz", 3.5 * f.bpfi_hz),
+                y_label: y_label.into(),
+                spectrum: &spectrum,
+                markers: &markers,
+                max_hz: 3.5 * f.bpfi_hz,
+                decibels: false,
+            },
+            SpectrumPanel {
+                title: format!("{title}: wide band (dB re 1 m/s^2)"),
+                y_label: "dB".into(),
+                spectrum: &spectrum,
+                markers: &harmonic_markers,
+                max_hz: wide,
+                decibels: true,
+            },
+        ],
+    )
+}

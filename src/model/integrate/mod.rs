@@ -1,0 +1,121 @@
+//! Explicit ODE integrators for the bearing equations: fixed-step [`Rk4`] and adaptive
+//! [`Dopri5`] (Dormand-Prince 5(4), dense output). Both sample the solution at given
+//! output times through a callback, never allocate while stepping, and stop with a
+//! typed error when the state leaves the admissible range.
+
+mod dopri5;
+mod rk4;
+
+pub use super::error::IntegrateError;
+pub use dopri5::Dopri5;
+pub use rk4::Rk4;
+
+/// A first-order system y' = f(t, y).
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Write f(t, y) into `dy` (both of length [`dim`](OdeSystem::dim)). Must not allocate.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// Whether `y` is physical (finite, positions in range); integrators stop with
+    /// [`IntegrateError::Diverged`] otherwise.
+    fn admissible(&self, y: &[f64]) -> bool {
+        y.iter().all(|v| v.is_finite())
+    }
+}
+
+/// Work counters of an integrator.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct StepStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (adaptive methods).
+    pub rejected: u64,
+    /// Right-hand side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+/// A one-step method that advances (t, y) and reports the solution at output times.
+pub trait Integrator {
+    /// Advance from `*t` through each time of `times` (increasing, > `*t` except that
+    /// the first may equal it), calling `on_sample(i, times[i], y_at_time)`. On return
+    /// `*t` is the last time and `y` the state there.
+    fn advance<S, F>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64],
+        times: &[f64],
+        on_sample: F,
+    ) -> Result<(), IntegrateError>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(usize, f64, &[f64]);
+
+    /// Forget cached derivatives (call after the system's parameters changed).
+    fn reset(&mut self);
+
+    /// Work done so far.
+    fn stats(&self) -> StepStats;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Undamped oscillator x'' = -w^2 x.
+    struct Oscillator(f64);
+    impl OdeSystem for Oscillator {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -self.0 * self.0 * y[0];
+        }
+    }
+
+    fn max_error<I: Integrator>(integ: &mut I, w: f64) -> f64 {
+        let times: Vec<f64> = (0..=100).map(|i| i as f64 * 0.01).collect();
+        let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+        let mut err: f64 = 0.0;
+        integ
+            .advance(&Oscillator(w), &mut t, &mut y, &times, |_, t, y| {
+                err = err.max((y[0] - (w * t).cos()).abs());
+            })
+            .unwrap();
+        assert!((t - 1.0).abs() < 1e-15);
+        err
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        let w = 50.0;
+        let e1 = max_error(&mut Rk4::new(1e-3), w);
+        let e2 = max_error(&mut Rk4::new(5e-4), w);
+        let order = (e1 / e2).log2();
+        assert!((order - 4.0).abs() < 0.3, "order {order} ({e1:e}, {e2:e})");
+    }
+
+    #[test]
+    fn dopri5_meets_its_tolerance_including_dense_output() {
+        let w = 50.0;
+        let loose = max_error(&mut Dopri5::new(1e-5, vec![1e-8; 2], 1.0), w);
+        let tight = max_error(&mut Dopri5::new(1e-8, vec![1e-11; 2], 1.0), w);
+        assert!(loose < 1e-3, "{loose}");
+        assert!(tight < loose / 50.0, "{tight} vs {loose}");
+    }
+
+    #[test]
+    fn too_large_steps_diverge_with_a_time() {
+        // h w = 10 is far outside RK4's stability region.
+        let times: Vec<f64> = (1..=100).map(|i| i as f64 * 0.01).collect();
+        let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+        let err = Rk4::new(1e-2)
+            .advance(&Oscillator(1000.0), &mut t, &mut y, &times, |_, _, _| {})
+            .unwrap_err();
+        match err {
+            IntegrateError::Diverged { t_s } => assert!(t_s > 0.0 && t_s <= 1.0),
+            e => panic!("{e}"),
+        }
+    }
+}
