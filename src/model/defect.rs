@@ -93,7 +93,7 @@ impl Defect {
                 f * spacing
             }
         };
-        if !(span < spacing) {
+        if span.is_nan() || span >= spacing {
             return Err(ModelError::DefectTooLong {
                 span_deg: span.to_degrees(),
                 spacing_deg: spacing.to_degrees(),

@@ -211,7 +211,7 @@ impl ModelConfig {
         non_negative("output.transient_s", out.transient_s)?;
         // 1e9 samples would be 8 GB per signal: refuse rather than exhaust memory.
         let samples = out.duration_s * out.sample_rate_hz;
-        if samples > 1e8 || samples < 16.0 {
+        if !(16.0..=1e8).contains(&samples) {
             return Err(ModelError::InvalidParameter {
                 name: "output.duration_s x output.sample_rate_hz",
                 requirement: "between 16 and 1e8 samples",

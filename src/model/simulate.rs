@@ -75,7 +75,7 @@ pub struct Response {
 
 enum Stepper {
     Rk4(Rk4),
-    Dopri5(Dopri5),
+    Dopri5(Box<Dopri5>),
 }
 
 /// A model run that advances block by block.
@@ -136,7 +136,7 @@ impl Simulation {
                     .into_iter()
                     .map(|s| s * atol_position_m)
                     .collect();
-                Stepper::Dopri5(Dopri5::new(rtol, atol, max_step_s))
+                Stepper::Dopri5(Box::new(Dopri5::new(rtol, atol, max_step_s)))
             }
         };
         let noise = match (&config.housing, config.sensor_noise.rms_m_s2) {
