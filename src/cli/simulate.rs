@@ -11,6 +11,7 @@ use crate::model::{
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -214,7 +215,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "wall_s": wall_s,
             "realtime_factor": simulated_s / wall_s,
         });
-        println!("{}", serde_json::to_string(&out)?);
+        writeln!(std::io::stdout().lock(), "{}", serde_json::to_string(&out)?)
+            .context("writing the JSON to stdout")?;
     } else {
         println!(
             "{} at {} r/min, {} N, Ra = {} um: BPFI {:.3} Hz, f_r {:.3} Hz",
@@ -288,7 +290,6 @@ fn plot(
     let spectrum = amplitude_spectrum(signal, r.sample_rate_hz, Window::Hann)?;
     let mut markers: Vec<Marker> = lines
         .iter()
-        .filter(|l| !l.name.contains("2xFr") || l.name.starts_with("1x"))
         .map(|l| Marker {
             label: l.name.clone(),
             hz: l.hz,

@@ -96,6 +96,21 @@ pub struct ModelConfig {
     pub sensor_noise: NoiseParams,
 }
 
+/// Steps below 1 ns would take hours per simulated second: refused.
+const MIN_STEP_S: f64 = 1e-9;
+
+fn at_least(name: &'static str, value: f64, min: f64) -> Result<(), ModelError> {
+    if value.is_finite() && value >= min {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            requirement: "finite and >= 1e-9 s",
+            value,
+        })
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DefaultsFile {
@@ -193,7 +208,7 @@ impl ModelConfig {
         }
         match self.integrator {
             IntegratorConfig::Rk4 { step_s } => {
-                positive("integrator.step_s", step_s)?;
+                at_least("integrator.step_s", step_s, MIN_STEP_S)?;
             }
             IntegratorConfig::Dopri5 {
                 rtol,
@@ -202,7 +217,7 @@ impl ModelConfig {
             } => {
                 positive("integrator.rtol", rtol)?;
                 positive("integrator.atol_position_m", atol_position_m)?;
-                positive("integrator.max_step_s", max_step_s)?;
+                at_least("integrator.max_step_s", max_step_s, MIN_STEP_S)?;
             }
         }
         let out = &self.output;

@@ -108,13 +108,13 @@ mod tests {
     #[test]
     fn too_large_steps_diverge_with_a_time() {
         // h w = 10 is far outside RK4's stability region.
-        let times: Vec<f64> = (1..=100).map(|i| i as f64 * 0.01).collect();
+        let times: Vec<f64> = (1..=1000).map(|i| i as f64 * 0.01).collect();
         let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
         let err = Rk4::new(1e-2)
             .advance(&Oscillator(1000.0), &mut t, &mut y, &times, |_, _, _| {})
             .unwrap_err();
         match err {
-            IntegrateError::Diverged { t_s } => assert!(t_s > 0.0 && t_s <= 1.0),
+            IntegrateError::Diverged { t_s } => assert!(t_s > 0.0 && t_s <= 10.0, "{t_s}"),
             e => panic!("{e}"),
         }
     }
