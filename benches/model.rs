@@ -4,20 +4,13 @@
 //! `cargo bench --bench model` (all), `cargo bench --bench model -- realtime` (figures only).
 
 use bearing_monitor::bearing::Catalog;
+use bearing_monitor::cli::simulate::thread_cpu_seconds;
 use bearing_monitor::model::dynamics::BearingDynamics;
 use bearing_monitor::model::integrate::OdeSystem;
 use bearing_monitor::model::{simulate, DefectSpec, ModelConfig, ModelKind, Simulation};
 use criterion::Criterion;
 use std::hint::black_box;
 use std::time::Instant;
-
-/// CPU time of this thread [s] (Linux schedstat; falls back to NaN elsewhere).
-fn thread_cpu_s() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(f64::NAN, |ns| ns * 1e-9)
-}
 
 fn case(id: &str, rpm: f64, model: ModelKind) -> (bearing_monitor::bearing::Bearing, ModelConfig) {
     let b = Catalog::builtin().get(id).expect("catalog id").clone();
@@ -35,9 +28,9 @@ fn realtime() {
         for model in [ModelKind::Full, ModelKind::Reduced] {
             let (b, c) = case(id, rpm, model);
             let simulated = c.output.duration_s + c.output.transient_s;
-            let (w0, c0) = (Instant::now(), thread_cpu_s());
+            let (w0, c0) = (Instant::now(), thread_cpu_seconds());
             let r = simulate(&b, &c).expect("simulation");
-            let (wall, cpu) = (w0.elapsed().as_secs_f64(), thread_cpu_s() - c0);
+            let (wall, cpu) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds() - c0);
             println!(
                 "  {id:9} {rpm:6} r/min {model:?}: {:8} steps, {:8} rhs, wall {wall:.3} s -> {:6.1} x, cpu {cpu:.3} s -> {:6.1} x",
                 r.stats.steps,

@@ -145,10 +145,21 @@ fn config_from(args: &SimulateArgs) -> Result<ModelConfig> {
     Ok(c)
 }
 
+/// CPU time consumed by the calling thread [s], from Linux's
+/// `/proc/thread-self/schedstat` (NaN where that is not available). On a shared
+/// machine it measures the model's cost better than the wall clock.
+pub fn thread_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let bearing = Catalog::builtin().get(&args.bearing)?;
     let config = config_from(args)?;
     let started = Instant::now();
+    let cpu_start = thread_cpu_seconds();
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent}% ({eta} left)")
@@ -165,6 +176,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     .with_context(|| format!("simulating {} at {} r/min", bearing.id, args.rpm))?;
     bar.finish_and_clear();
     let wall_s = started.elapsed().as_secs_f64();
+    let cpu_s = thread_cpu_seconds() - cpu_start;
     let simulated_s = config.output.transient_s + config.output.duration_s;
     let f = response.frequencies;
     let signal = response.signals.measured();
@@ -214,6 +226,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "simulated_s": simulated_s,
             "wall_s": wall_s,
             "realtime_factor": simulated_s / wall_s,
+            "cpu_s": if cpu_s.is_finite() { Some(cpu_s) } else { None },
+            "cpu_realtime_factor": if cpu_s.is_finite() { Some(simulated_s / cpu_s) } else { None },
         });
         writeln!(std::io::stdout().lock(), "{}", serde_json::to_string(&out)?)
             .context("writing the JSON to stdout")?;
@@ -233,12 +247,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             f.bpfo_hz, bpfo.amplitude
         );
         println!(
-            "  {} steps ({} rejected), {} rhs calls, {:.3} s wall, {:.1} x real time",
+            "  {} steps ({} rejected), {} rhs calls, {:.3} s wall ({:.1} x real time), {:.3} s CPU ({:.1} x)",
             stats.steps,
             stats.rejected,
             stats.rhs_evaluations,
             wall_s,
-            simulated_s / wall_s
+            simulated_s / wall_s,
+            cpu_s,
+            simulated_s / cpu_s
         );
     }
     Ok(())
