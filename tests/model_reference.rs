@@ -4,8 +4,8 @@
 use bearing_monitor::bearing::{Bearing, Catalog};
 use bearing_monitor::dsp::refine_peak;
 use bearing_monitor::model::{
-    expected_lines, simulate, static_deflection_m, ContactStiffness, DefectSpec, ModelConfig,
-    ModelKind, Response,
+    defect_amplitude_curve, expected_lines, simulate, static_deflection_m, ContactStiffness,
+    DefectSpec, ModelConfig, ModelKind, Response,
 };
 
 const RA: [f64; 3] = [4.1135e-6, 4.6764e-6, 5.2853e-6];
@@ -132,12 +132,15 @@ fn dfm85_strongest_line_near_bpfi_is_within_half_a_percent_and_grows_with_speed(
 
 #[test]
 fn dfm85_bpfi_amplitude_grows_with_defect_size() {
-    let a: Vec<f64> = RA
-        .iter()
-        .map(|&ra| bpfi_amplitude(&article_run(900.0, Some(ra), ModelKind::Full, 1.0)))
-        .collect();
-    eprintln!("1xBPFI at Ra1..Ra3: {a:?}");
-    assert!(a[0] < a[1] && a[1] < a[2], "{a:?}");
+    // The curve the diagnosis inverts: 1 x BPFI against Ra at 900 r/min, 50 N.
+    let curve = defect_amplitude_curve(&bearing("DFM-85"), 900.0, 50.0, &RA).unwrap();
+    eprintln!("1xBPFI at Ra1..Ra3: {curve:?}");
+    assert_eq!(curve.len(), 3);
+    assert!(curve.iter().zip(RA).all(|(p, ra)| p.0 == ra));
+    assert!(
+        curve[0].1 < curve[1].1 && curve[1].1 < curve[2].1,
+        "{curve:?}"
+    );
 }
 
 #[test]

@@ -199,7 +199,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "{} {} r/min, {} N, Ra {} um ({:?} model)",
             bearing.id, args.rpm, args.load_n, args.defect_um, args.model
         );
-        plot(path, &title, &response, &lines, f.bpfo_hz)?;
+        let resonance_hz = config.housing.map(|h| h.resonator_frequency_hz);
+        plot(path, &title, &response, &lines, f.bpfo_hz, resonance_hz)?;
     }
     let stats = response.stats;
     if args.json {
@@ -301,6 +302,7 @@ fn plot(
     r: &Response,
     lines: &[crate::model::ExpectedLine],
     bpfo_hz: f64,
+    resonance_hz: Option<f64>,
 ) -> Result<()> {
     let signal = r.signals.measured();
     let spectrum = amplitude_spectrum(signal, r.sample_rate_hz, Window::Hann)?;
@@ -316,17 +318,30 @@ fn plot(
         hz: bpfo_hz,
     });
     let f = r.frequencies;
-    let harmonic_markers: Vec<Marker> = (1..=20)
-        .map(|k| Marker {
-            label: format!("{k}xBPFI"),
-            hz: f64::from(k) * f.bpfi_hz,
-        })
-        .collect();
-    let wide = (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0);
-    let y_label = if r.signals.sensor_accel_m_s2.is_empty() {
-        "inner race a_y [m/s^2]"
+    let harmonic_markers: Vec<Marker> = match resonance_hz {
+        // A wide band with the housing: 20 harmonics would be one red smear.
+        Some(hz) => vec![Marker {
+            label: "housing resonance".into(),
+            hz,
+        }],
+        None => (1..=20)
+            .map(|k| Marker {
+                label: format!("{k}xBPFI"),
+                hz: f64::from(k) * f.bpfi_hz,
+            })
+            .collect(),
+    };
+    let sensor = !r.signals.sensor_accel_m_s2.is_empty();
+    // The housing's resonance (a few kHz) is the point of its signal: show all of it.
+    let wide = if sensor {
+        0.5 * r.sample_rate_hz
     } else {
-        "sensor a [m/s^2]"
+        (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0)
+    };
+    let y_label = if sensor {
+        "housing sensor a [m/s^2]"
+    } else {
+        "inner race a_y [m/s^2]"
     };
     spectrum_panels(
         path,

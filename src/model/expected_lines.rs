@@ -49,8 +49,9 @@ pub fn expected_line_frequencies(
 }
 
 /// Read the expected lines from `signal` sampled at `fs`: for each line, the strongest
-/// component within +-min(1 %, f_r / 4) of it (so a sideband never reads its
-/// neighbour). Lines above 0.45 fs are left out.
+/// component within +-max(0.2 %, one bin) of it, at most f_r / 4 (so a sideband never
+/// reads its neighbour). Lines above 0.45 fs are left out. Where a line has no energy
+/// the value is the leakage of its neighbours: compare with the healthy state.
 pub fn expected_lines(
     signal: &[f64],
     fs: f64,
@@ -64,9 +65,11 @@ pub fn expected_lines(
         if hz > 0.45 * fs {
             continue;
         }
-        let half = (0.01 * hz)
-            .min(0.25 * shaft_hz)
-            .max(fs / signal.len().max(1) as f64);
+        // The model has no slip: its lines sit at the kinematic frequencies, so a narrow
+        // band (0.2 %, at least one bin) keeps neighbouring families out (on the
+        // SKF-6205, 3 x BPFO is 0.7 % below 2 x BPFI).
+        let bin = fs / signal.len().max(1) as f64;
+        let half = (0.002 * hz).max(bin).min(0.25 * shaft_hz);
         let p = refine_peak(signal, fs, (hz - half).max(0.0), hz + half)?;
         out.push(ExpectedLine {
             name,

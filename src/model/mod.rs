@@ -28,10 +28,16 @@
 //! diverges). Runs start from the static equilibrium of the healthy bearing
 //! (Newton) and discard `output.transient_s`.
 //!
+//! **Outputs** ([`Response`], [`Signals`]): inner race acceleration x, y; housing sensor
+//! acceleration (with seeded noise) when a housing is configured; total and largest
+//! inner contact load; integrator work. [`expected_lines()`] reads k BPFI +- m f_r from it
+//! and [`defect_amplitude_curve`] gives 1 x BPFI amplitude against Ra.
+//!
 //! **Units** SI everywhere (m, N, s, Hz, kg). **Defaults** in `params/model.yaml`
 //! (compiled in): 900 r/min, W = 50 N, m_r = 1 kg, c_r = 400 N s/m, c_b = 20 N s/m,
 //! m_u e = 1e-5 kg m, clearance from the catalog, Nw = 3 over half the ball spacing,
-//! DOPRI5 rtol 1e-6 / atol 1e-10 m, output 20 kHz for 1 s after 0.05 s. The rotor mass,
+//! DOPRI5 rtol 1e-6 / atol 1e-11 m (velocities x 2 pi x 3 kHz rotor, 60 kHz balls), step
+//! cap 2e-4 s, output 20 kHz for 1 s after 0.05 s. The rotor mass,
 //! damping, imbalance, Nw, span and housing are ours, not the article's.
 
 pub mod contact;
