@@ -1,7 +1,8 @@
 //! Model benchmarks: right-hand side cost (criterion) and real-time factors of whole
 //! runs (printed: simulated seconds per wall-clock and per CPU second).
 //!
-//! `cargo bench --bench model` (all), `cargo bench --bench model -- realtime` (figures only).
+//! `cargo bench --bench model` (all), `cargo bench --bench model -- realtime` (the
+//! real-time figures only).
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::cli::simulate::thread_cpu_seconds;
@@ -63,9 +64,14 @@ fn rhs_cost(crit: &mut Criterion) {
 }
 
 fn main() {
-    realtime();
-    if std::env::args().any(|a| a == "realtime") {
-        return;
+    // `cargo bench` passes --bench; `cargo test --all-targets` does not: then only
+    // criterion's one-shot test mode runs, without the slow real-time runs.
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--bench") {
+        realtime();
+        if args.iter().any(|a| a == "realtime") {
+            return;
+        }
     }
     let mut crit = Criterion::default().configure_from_args();
     rhs_cost(&mut crit);

@@ -225,9 +225,10 @@ impl Integrator for Dopri5 {
                 }
                 continue;
             }
-            let fac11 = err.powf(EXPO);
+            // Step-size factors need ~3 digits: single-precision powf is much cheaper.
+            let fac11 = f64::from((err as f32).powf(EXPO as f32));
             if err <= 1.0 {
-                let grow = (fac11 / self.fac_old.powf(BETA) / SAFETY)
+                let grow = (fac11 / f64::from((self.fac_old as f32).powf(BETA as f32)) / SAFETY)
                     .clamp(1.0 / MAX_GROWTH, 1.0 / MAX_SHRINK);
                 let mut h_next = h / grow;
                 if last_rejected {
