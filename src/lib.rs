@@ -11,5 +11,6 @@ pub mod cli;
 pub mod diagnosis;
 pub mod dsp;
 pub mod io;
+pub mod model;
 pub mod monitor;
 pub mod ros;

@@ -4,3 +4,4 @@ pub mod diagnose;
 pub mod diagnose_plot;
 pub mod faults;
 pub mod plot;
+pub mod simulate;
