@@ -244,6 +244,29 @@ fn decompression_is_bounded_by_the_limit() {
 }
 
 #[test]
+fn decoded_values_are_bounded_by_the_limit() {
+    // 1-byte integers become 8-byte f64: the value budget caps that expansion.
+    let bytes = MatBuilder::new(Order::Little)
+        .variable("a", &Value::column(&[1.0; 600]))
+        .variable("b", &Value::column(&[2.0; 600]))
+        .build();
+    let tight = Limits {
+        max_values: 1000,
+        ..Limits::default()
+    };
+    let err = mat5::parse_with_limits(&bytes, &tight).expect_err("1200 values > 1000");
+    assert!(matches!(err, MatError::LimitExceeded { .. }), "{err}");
+    let roomy = Limits {
+        max_values: 1200,
+        ..Limits::default()
+    };
+    assert_eq!(
+        mat5::parse_with_limits(&bytes, &roomy).map(|f| f.variables.len()),
+        Ok(2)
+    );
+}
+
+#[test]
 fn corrupt_zlib_is_an_error() {
     let mut bytes = mfpt_like().build();
     // Overwrite the middle of the compressed stream.

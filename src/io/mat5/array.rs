@@ -12,6 +12,37 @@ const FLAG_LOGICAL: u32 = 0x0200;
 /// Smallest possible encoding of one nested miMATRIX element (an empty tag).
 const MIN_ELEMENT_BYTES: usize = 8;
 
+/// What one file may still cost: nesting depth and decoded numeric values.
+pub struct Budget {
+    pub max_depth: usize,
+    pub values_left: usize,
+}
+
+impl Budget {
+    /// Charges `count` decoded values, or fails naming `part`.
+    fn charge(
+        &mut self,
+        count: usize,
+        cur: &Cursor<'_>,
+        part: &'static str,
+    ) -> Result<(), MatError> {
+        match self.values_left.checked_sub(count) {
+            Some(left) => {
+                self.values_left = left;
+                Ok(())
+            }
+            None => Err(MatError::LimitExceeded {
+                part,
+                at: cur.location(),
+                reason: format!(
+                    "{count} more values exceed what is left of the file's value budget ({})",
+                    self.values_left
+                ),
+            }),
+        }
+    }
+}
+
 /// A parsed miMATRIX element.
 pub struct ParsedArray {
     pub name: String,
@@ -20,17 +51,21 @@ pub struct ParsedArray {
 }
 
 /// Parses the payload of a miMATRIX element held by `cur` (the whole cursor is the
-/// payload). `depth` counts the structs and cells around it; `max_depth` bounds it.
+/// payload). `depth` counts the structs and cells around it; `budget` bounds it and the
+/// number of values decoded.
 pub fn parse_matrix(
     cur: &mut Cursor<'_>,
     depth: usize,
-    max_depth: usize,
+    budget: &mut Budget,
 ) -> Result<ParsedArray, MatError> {
-    if depth > max_depth {
+    if depth > budget.max_depth {
         return Err(MatError::LimitExceeded {
             part: "nested array",
             at: cur.location(),
-            reason: format!("structs/cells nested deeper than {max_depth} levels"),
+            reason: format!(
+                "structs/cells nested deeper than {} levels",
+                budget.max_depth
+            ),
         });
     }
     if cur.is_empty() {
@@ -70,11 +105,15 @@ pub fn parse_matrix(
 
     let value = match class {
         c if c.is_numeric() => MatValue::Numeric(parse_numeric(
-            cur, class, dims, count, is_complex, is_logical,
+            cur,
+            (class, dims, count),
+            is_complex,
+            is_logical,
+            budget,
         )?),
         ArrayClass::Char => MatValue::Char(parse_char(cur, dims, count)?),
-        ArrayClass::Struct => MatValue::Struct(parse_struct(cur, dims, count, depth, max_depth)?),
-        ArrayClass::Cell => MatValue::Cell(parse_cell(cur, dims, count, depth, max_depth)?),
+        ArrayClass::Struct => MatValue::Struct(parse_struct(cur, dims, count, depth, budget)?),
+        ArrayClass::Cell => MatValue::Cell(parse_cell(cur, dims, count, depth, budget)?),
         // Sparse, object, function handle, opaque, unknown: the payload is bounded by
         // the element's own size, so it is skipped by not reading it.
         other => MatValue::Unsupported { class: other, dims },
@@ -126,15 +165,15 @@ fn element_count(cur: &Cursor<'_>, dims: &[usize]) -> Result<usize, MatError> {
 
 fn parse_numeric(
     cur: &mut Cursor<'_>,
-    class: ArrayClass,
-    dims: Vec<usize>,
-    count: usize,
+    (class, dims, count): (ArrayClass, Vec<usize>, usize),
     is_complex: bool,
     is_logical: bool,
+    budget: &mut Budget,
 ) -> Result<NumericArray, MatError> {
-    let real = numeric_part(cur, count, "real part")?;
+    let real = numeric_part(cur, count, "real part", budget)?;
     if is_complex {
-        numeric_part(cur, count, "imaginary part")?;
+        // Decoded to validate it, then dropped.
+        numeric_part(cur, count, "imaginary part", budget)?;
     }
     Ok(NumericArray {
         class,
@@ -151,6 +190,7 @@ fn numeric_part(
     cur: &mut Cursor<'_>,
     count: usize,
     part: &'static str,
+    budget: &mut Budget,
 ) -> Result<Vec<f64>, MatError> {
     let el = cur.element(part)?;
     let size = numeric_size(el.data_type).ok_or_else(|| {
@@ -174,6 +214,7 @@ fn numeric_part(
             ),
         ));
     }
+    budget.charge(count, cur, part)?;
     decode_numeric(el.data_type, el.data, cur.endian())
         .ok_or_else(|| cur.invalid(part, el.offset, "undecodable numeric data".to_string()))
 }
@@ -230,7 +271,7 @@ fn parse_struct(
     dims: Vec<usize>,
     count: usize,
     depth: usize,
-    max_depth: usize,
+    budget: &mut Budget,
 ) -> Result<StructArray, MatError> {
     let len_el = cur.element_of(&[dt::INT32], "struct field name length")?;
     let name_len = decode_u32(len_el.data, cur.endian()) as usize;
@@ -257,7 +298,7 @@ fn parse_struct(
             .collect()
     };
     let total = count.saturating_mul(field_names.len());
-    let values = nested_arrays(cur, total, "struct field", depth, max_depth)?;
+    let values = nested_arrays(cur, total, "struct field", depth, budget)?;
     Ok(StructArray {
         dims,
         field_names,
@@ -270,9 +311,9 @@ fn parse_cell(
     dims: Vec<usize>,
     count: usize,
     depth: usize,
-    max_depth: usize,
+    budget: &mut Budget,
 ) -> Result<CellArray, MatError> {
-    let cells = nested_arrays(cur, count, "cell", depth, max_depth)?;
+    let cells = nested_arrays(cur, count, "cell", depth, budget)?;
     Ok(CellArray { dims, cells })
 }
 
@@ -282,7 +323,7 @@ fn nested_arrays(
     n: usize,
     part: &'static str,
     depth: usize,
-    max_depth: usize,
+    budget: &mut Budget,
 ) -> Result<Vec<MatValue>, MatError> {
     let available = cur.remaining();
     if n > available / MIN_ELEMENT_BYTES {
@@ -297,7 +338,7 @@ fn nested_arrays(
     for _ in 0..n {
         let el = cur.element_of(&[dt::MATRIX], part)?;
         let mut inner = cur.sub(el.data, el.offset.saturating_add(8));
-        values.push(parse_matrix(&mut inner, depth + 1, max_depth)?.value);
+        values.push(parse_matrix(&mut inner, depth + 1, budget)?.value);
     }
     Ok(values)
 }

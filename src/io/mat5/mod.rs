@@ -26,7 +26,7 @@ pub use value::{
     ArrayClass, CellArray, CharArray, MatValue, MatVariable, NumericArray, StructArray,
 };
 
-use array::parse_matrix;
+use array::{parse_matrix, Budget};
 use reader::{data_type as dt, Cursor, Origin};
 
 /// Length of the descriptive text at the start of the header.
@@ -41,6 +41,9 @@ pub struct Limits {
     pub max_decompressed_bytes: usize,
     /// Deepest nesting of structs and cells.
     pub max_depth: usize,
+    /// Total numeric values one file may decode (each becomes an 8-byte f64, so a file
+    /// of 1-byte integers cannot make the reader allocate 8x its size unchecked).
+    pub max_values: usize,
 }
 
 impl Default for Limits {
@@ -48,6 +51,7 @@ impl Default for Limits {
         Limits {
             max_decompressed_bytes: 1 << 30,
             max_depth: 32,
+            max_values: 1 << 28,
         }
     }
 }
@@ -92,18 +96,22 @@ pub fn parse_with_limits(bytes: &[u8], limits: &Limits) -> Result<MatFile, MatEr
     let body = bytes.get(HEADER_BYTES..).unwrap_or_default();
     let file = Cursor::new(body, endian, Origin::File);
     let mut cur = file.sub(body, HEADER_BYTES);
-    let mut budget = limits.max_decompressed_bytes;
+    let mut inflate_budget = limits.max_decompressed_bytes;
+    let mut budget = Budget {
+        max_depth: limits.max_depth,
+        values_left: limits.max_values,
+    };
     let mut variables = Vec::new();
     while !cur.is_empty() {
         let el = cur.element("top-level data element")?;
         match el.data_type {
             dt::MATRIX => {
                 let mut inner = cur.sub(el.data, el.offset.saturating_add(8));
-                variables.push(to_variable(parse_matrix(&mut inner, 0, limits.max_depth)?));
+                variables.push(to_variable(parse_matrix(&mut inner, 0, &mut budget)?));
             }
             dt::COMPRESSED => {
                 let at = cur.location_of(el.offset);
-                let inflated = inflate(el.data, &mut budget, at)?;
+                let inflated = inflate(el.data, &mut inflate_budget, at)?;
                 let mut inner = Cursor::new(
                     &inflated,
                     endian,
@@ -114,11 +122,7 @@ pub fn parse_with_limits(bytes: &[u8], limits: &Limits) -> Result<MatFile, MatEr
                 while !inner.is_empty() {
                     let m = inner.element_of(&[dt::MATRIX], "compressed array")?;
                     let mut payload = inner.sub(m.data, m.offset.saturating_add(8));
-                    variables.push(to_variable(parse_matrix(
-                        &mut payload,
-                        0,
-                        limits.max_depth,
-                    )?));
+                    variables.push(to_variable(parse_matrix(&mut payload, 0, &mut budget)?));
                 }
             }
             other => {
