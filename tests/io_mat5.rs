@@ -250,6 +250,32 @@ fn matrices_split_into_channels_along_their_short_dimension() {
 }
 
 #[test]
+fn a_short_name_matching_two_records_is_ambiguous() {
+    // Some CWRU files hold the signals of two records (e.g. X098 and X099).
+    let bytes = MatBuilder::new(Order::Little)
+        .variable("X098_DE_time", &Value::column(&signal(8)))
+        .variable("X099_DE_time", &Value::column(&signal(8)))
+        .variable("X099RPM", &Value::scalar(1772.0))
+        .variable("X098RPM", &Value::scalar(1797.0))
+        .build();
+    let rec = read_mat_bytes(&bytes, Path::new("x.mat")).expect("valid file");
+    let err = rec.channel(Some("DE")).expect_err("two DE signals");
+    let text = err.to_string();
+    assert!(
+        text.contains("ambiguous")
+            && text.contains("X098_DE_time")
+            && text.contains("X099_DE_time"),
+        "{text}"
+    );
+    assert_eq!(
+        rec.channel(Some("X099_DE_time")).map(|c| c.samples.len()),
+        Ok(8)
+    );
+    // The speed is the one of the first signal's record, not the first speed in the file.
+    assert_eq!(rec.rpm, Some(1797.0));
+}
+
+#[test]
 fn file_without_a_signal_is_an_error_naming_its_variables() {
     let bytes = MatBuilder::new(Order::Little)
         .variable("speed", &Value::scalar(3.0))

@@ -142,6 +142,17 @@ fn csv_with_a_time_column_gives_rate_units_and_channels() {
 }
 
 #[test]
+fn csv_with_a_byte_order_mark_still_finds_its_time_column() {
+    let rec = read_csv_bytes(
+        b"\xEF\xBB\xBFtime,a\n0,1\n0.5,2\n1.0,3\n",
+        Path::new("excel.csv"),
+    )
+    .expect("valid CSV");
+    assert_eq!(rec.channel_names(), ["a"]);
+    assert_eq!(rec.sample_rate_hz, Some(2.0));
+}
+
+#[test]
 fn csv_without_time_has_no_rate_and_one_column_is_the_default() {
     let rec = read_csv_bytes(b"x\n1\n2.5\n-3e-2\n", Path::new("x.csv")).expect("valid CSV");
     assert_eq!(rec.sample_rate_hz, None);

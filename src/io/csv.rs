@@ -5,6 +5,7 @@
 //!   [`UNIFORM_SPACING_TOLERANCE`] of the median step (a missing or repeated row is an
 //!   error naming its line).
 //! - A unit in brackets after a name sets the channel unit: `accel [g]`, `a_x (m/s^2)`.
+//! - A UTF-8 byte-order mark (spreadsheet exports) is ignored. The delimiter is `,`.
 //! - Lines starting with `#` are comments; fields are trimmed; every value must parse as
 //!   a number, and an error names the line and the column.
 
@@ -31,7 +32,7 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         .has_headers(true)
         .trim(Trim::All)
         .comment(Some(b'#'))
-        .from_reader(bytes);
+        .from_reader(bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes));
     let header = reader
         .headers()
         .map_err(|e| fail(error_line(&e), format!("header: {e}")))?
