@@ -17,15 +17,14 @@
 //! Cost: about 230 complex multiply-adds per input sample for max_level 6, O(n) per
 //! level, on buffers allocated once per call.
 
+mod filter_bank;
+
 use super::{check_band, check_signal, DspError};
-use rustfft::num_complex::Complex64;
+use filter_bank::{FilterBank, Polyphase};
 use serde::Serialize;
-use std::f64::consts::{PI, TAU};
 
 /// Samples skipped at the start of each band (length of h, as in the reference).
 const SKIP: usize = 17;
-/// Output block length of the filter loops (keeps the working set in L1/L2 cache).
-const BLOCK: usize = 512;
 
 /// One (level, band) cell of the kurtogram.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -272,148 +271,6 @@ pub fn kurtogram(signal: &[f64], fs: f64, max_level: Option<usize>) -> Result<Ku
     Ok(result)
 }
 
-/// The analysis filters of the reference implementation.
-struct FilterBank {
-    h: Vec<Complex64>,
-    g: Vec<Complex64>,
-    h3: [Vec<Complex64>; 3],
-}
-
-impl FilterBank {
-    fn antoni() -> Self {
-        let modulate = |b: &[f64], cycles_per_sample: f64| -> Vec<Complex64> {
-            b.iter()
-                .enumerate()
-                .map(|(i, &v)| Complex64::from_polar(v, TAU * cycles_per_sample * i as f64))
-                .collect()
-        };
-        let h = modulate(&fir1_lowpass(16, 0.4), 0.125);
-        // g[k] = (-1)^(k+1) h[15 - k], k = 0..16: the mirror of h, centred on 3 fs / 8
-        let g = (0..16)
-            .map(|k| h[15 - k] * if k % 2 == 0 { -1.0 } else { 1.0 })
-            .collect();
-        let b1 = fir1_lowpass(24, 0.4 * 2.0 / 3.0);
-        let h1 = modulate(&b1, 0.25 / 3.0);
-        let h2 = modulate(&b1, 0.25 / 3.0 + 1.0 / 6.0);
-        let h3 = modulate(&b1, 0.25 / 3.0 + 1.0 / 3.0);
-        FilterBank {
-            h,
-            g,
-            h3: [h1, h2, h3],
-        }
-    }
-
-    fn max_taps(&self) -> usize {
-        25
-    }
-}
-
-/// Linear-phase low-pass of order `order`, cut-off `cutoff` x Nyquist: Hamming-windowed
-/// sinc with unit DC gain (MATLAB's fir1).
-fn fir1_lowpass(order: usize, cutoff: f64) -> Vec<f64> {
-    let mid = order as f64 / 2.0;
-    let b: Vec<f64> = (0..=order)
-        .map(|i| {
-            let x = i as f64 - mid;
-            let ideal = if x == 0.0 {
-                cutoff
-            } else {
-                (PI * cutoff * x).sin() / (PI * x)
-            };
-            ideal * (0.54 - 0.46 * (TAU * i as f64 / order as f64).cos())
-        })
-        .collect();
-    let dc: f64 = b.iter().sum();
-    b.iter().map(|v| v / dc).collect()
-}
-
-/// Polyphase components of one complex input, front-padded with zeros so that a
-/// decimating FIR becomes one contiguous multiply-add per tap:
-/// phase[r][j] = x[D (j - pad) + r] (0 outside the input).
-#[derive(Default)]
-struct Polyphase {
-    re: Vec<Vec<f64>>,
-    im: Vec<Vec<f64>>,
-    d: usize,
-    pad: usize,
-    outputs: usize,
-}
-
-impl Polyphase {
-    fn load(&mut self, x_re: &[f64], x_im: &[f64], d: usize, max_taps: usize) {
-        let len = x_re.len();
-        self.d = d;
-        self.pad = (max_taps - 1).div_ceil(d);
-        self.outputs = len / d;
-        let size = self.outputs + self.pad;
-        self.re.resize_with(d, Vec::new);
-        self.im.resize_with(d, Vec::new);
-        for r in 0..d {
-            for (dst, src) in [(&mut self.re[r], x_re), (&mut self.im[r], x_im)] {
-                dst.clear();
-                dst.resize(self.pad, 0.0);
-                dst.extend(src.iter().skip(r).step_by(d).take(self.outputs));
-                dst.resize(size, 0.0);
-            }
-        }
-    }
-
-    /// y[m] = sum_k taps[k] x[D m + D - 1 - k] for m < len / D (MATLAB's
-    /// filter(taps, 1, x) kept at D, 2D, 3D, ... in 1-based indices). Runs the
-    /// AVX2 + FMA build of the loop when the CPU has them (checked at run time).
-    fn filter(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
-            unsafe { self.filter_avx2_fma(taps, y_re, y_im) };
-            return;
-        }
-        self.filter_with::<false>(taps, y_re, y_im);
-    }
-
-    /// [`Self::filter_with`] compiled for AVX2 + FMA. Safety: the CPU must have both.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn filter_avx2_fma(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        self.filter_with::<true>(taps, y_re, y_im);
-    }
-
-    /// The filter loop: per block of outputs, one contiguous complex multiply-add per
-    /// tap (vectorises); `FMA` uses fused multiply-adds.
-    #[inline(always)]
-    fn filter_with<const FMA: bool>(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        let (d, m_total) = (
-            self.d as isize,
-            self.outputs.min(y_re.len()).min(y_im.len()),
-        );
-        y_re[..m_total].fill(0.0);
-        y_im[..m_total].fill(0.0);
-        for start in (0..m_total).step_by(BLOCK) {
-            let count = BLOCK.min(m_total - start);
-            let (yr, yi) = (
-                &mut y_re[start..start + count],
-                &mut y_im[start..start + count],
-            );
-            for (k, t) in taps.iter().enumerate() {
-                let s = d - 1 - k as isize;
-                let (q, r) = (s.div_euclid(d), s.rem_euclid(d) as usize);
-                let off = (start as isize + q + self.pad as isize) as usize;
-                let (pr, pi) = (&self.re[r][off..off + count], &self.im[r][off..off + count]);
-                let (cr, ci) = (t.re, t.im);
-                for (((yr, yi), &a), &b) in yr.iter_mut().zip(yi.iter_mut()).zip(pr).zip(pi) {
-                    if FMA {
-                        *yr = cr.mul_add(a, (-ci).mul_add(b, *yr));
-                        *yi = cr.mul_add(b, ci.mul_add(a, *yi));
-                    } else {
-                        *yr += cr * a - ci * b;
-                        *yi += cr * b + ci * a;
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// Kurtosis of a complex band signal about its mean, minus 2 (0 for circular Gaussian).
 fn complex_kurtosis(re: &[f64], im: &[f64]) -> f64 {
     let n = re.len().min(im.len());
@@ -421,20 +278,45 @@ fn complex_kurtosis(re: &[f64], im: &[f64]) -> f64 {
         return 0.0;
     }
     let (re, im) = (&re[..n], &im[..n]);
-    let mr = re.iter().sum::<f64>() / n as f64;
-    let mi = im.iter().sum::<f64>() / n as f64;
-    let (mut e2, mut e4) = (0.0, 0.0);
-    for (a, b) in re.iter().zip(im) {
-        let p = (a - mr) * (a - mr) + (b - mi) * (b - mi);
-        e2 += p;
-        e4 += p * p;
+    let mr = lane_sum(re) / n as f64;
+    let mi = lane_sum(im) / n as f64;
+    let power = |a: f64, b: f64| (a - mr) * (a - mr) + (b - mi) * (b - mi);
+    // (sum p, sum p^2) in 4 interleaved partial sums (vectorises)
+    let (mut s1, mut s2) = ([0.0; 4], [0.0; 4]);
+    let (cr, ci) = (re.chunks_exact(4), im.chunks_exact(4));
+    let (tail_r, tail_i) = (cr.remainder(), ci.remainder());
+    for (a, b) in cr.zip(ci) {
+        for u in 0..4 {
+            let p = power(a[u], b[u]);
+            s1[u] += p;
+            s2[u] += p * p;
+        }
     }
-    let (e2, e4) = (e2 / n as f64, e4 / n as f64);
+    for (&a, &b) in tail_r.iter().zip(tail_i) {
+        let p = power(a, b);
+        s1[0] += p;
+        s2[0] += p * p;
+    }
+    let e2 = s1.iter().sum::<f64>() / n as f64;
+    let e4 = s2.iter().sum::<f64>() / n as f64;
     if e2 <= f64::MIN_POSITIVE {
         0.0
     } else {
         e4 / (e2 * e2) - 2.0
     }
+}
+
+/// Sum in 4 interleaved partial sums (lets the compiler vectorise the reduction).
+fn lane_sum(values: &[f64]) -> f64 {
+    let chunks = values.chunks_exact(4);
+    let tail: f64 = chunks.remainder().iter().sum();
+    let mut acc = [0.0; 4];
+    for c in chunks {
+        for u in 0..4 {
+            acc[u] += c[u];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// Kurtosis of a real signal about its mean, minus 3 (0 for Gaussian).
@@ -448,5 +330,4 @@ fn real_kurtosis(x: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-#[path = "kurtogram_tests.rs"]
 mod tests;

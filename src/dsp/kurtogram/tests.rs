@@ -1,5 +1,8 @@
+use super::filter_bank::{FilterBank, Polyphase};
 use super::*;
 use crate::dsp::synthetic::{impulse_train_resonance, sum, white_noise};
+use rustfft::num_complex::Complex64;
+use std::f64::consts::TAU;
 
 /// Direct evaluation of y[m] = sum_k taps[k] x[D m + D - 1 - k].
 fn naive(x: &[Complex64], taps: &[Complex64], d: usize) -> Vec<Complex64> {

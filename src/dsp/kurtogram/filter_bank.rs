@@ -1,0 +1,171 @@
+//! The analysis filter bank of the fast kurtogram: Antoni's quasi-analytic filters and
+//! a polyphase implementation of "FIR filter, then keep every D-th output".
+
+use rustfft::num_complex::Complex64;
+use std::f64::consts::{PI, TAU};
+
+/// Outputs computed together in the filter loop (two AVX registers of f64).
+const LANES: usize = 8;
+/// Longest analysis filter (h1, h2, h3 have 25 taps).
+pub(super) const MAX_TAPS: usize = 25;
+
+/// The analysis filters of the reference implementation.
+pub(super) struct FilterBank {
+    pub(super) h: Vec<Complex64>,
+    pub(super) g: Vec<Complex64>,
+    pub(super) h3: [Vec<Complex64>; 3],
+}
+
+impl FilterBank {
+    pub(super) fn antoni() -> Self {
+        let modulate = |b: &[f64], cycles_per_sample: f64| -> Vec<Complex64> {
+            b.iter()
+                .enumerate()
+                .map(|(i, &v)| Complex64::from_polar(v, TAU * cycles_per_sample * i as f64))
+                .collect()
+        };
+        let h = modulate(&fir1_lowpass(16, 0.4), 0.125);
+        // g[k] = (-1)^(k+1) h[15 - k], k = 0..16: the mirror of h, centred on 3 fs / 8
+        let g = (0..16)
+            .map(|k| h[15 - k] * if k % 2 == 0 { -1.0 } else { 1.0 })
+            .collect();
+        let b1 = fir1_lowpass(24, 0.4 * 2.0 / 3.0);
+        let h1 = modulate(&b1, 0.25 / 3.0);
+        let h2 = modulate(&b1, 0.25 / 3.0 + 1.0 / 6.0);
+        let h3 = modulate(&b1, 0.25 / 3.0 + 1.0 / 3.0);
+        FilterBank {
+            h,
+            g,
+            h3: [h1, h2, h3],
+        }
+    }
+
+    pub(super) fn max_taps(&self) -> usize {
+        MAX_TAPS
+    }
+}
+
+/// Linear-phase low-pass of order `order`, cut-off `cutoff` x Nyquist: Hamming-windowed
+/// sinc with unit DC gain (MATLAB's fir1).
+fn fir1_lowpass(order: usize, cutoff: f64) -> Vec<f64> {
+    let mid = order as f64 / 2.0;
+    let b: Vec<f64> = (0..=order)
+        .map(|i| {
+            let x = i as f64 - mid;
+            let ideal = if x == 0.0 {
+                cutoff
+            } else {
+                (PI * cutoff * x).sin() / (PI * x)
+            };
+            ideal * (0.54 - 0.46 * (TAU * i as f64 / order as f64).cos())
+        })
+        .collect();
+    let dc: f64 = b.iter().sum();
+    b.iter().map(|v| v / dc).collect()
+}
+
+/// Polyphase components of one complex input, front-padded with zeros so that a
+/// decimating FIR becomes one contiguous multiply-add per tap:
+/// phase[r][j] = x[D (j - pad) + r] (0 outside the input).
+#[derive(Default)]
+pub(super) struct Polyphase {
+    re: Vec<Vec<f64>>,
+    im: Vec<Vec<f64>>,
+    d: usize,
+    pad: usize,
+    outputs: usize,
+}
+
+impl Polyphase {
+    pub(super) fn load(&mut self, x_re: &[f64], x_im: &[f64], d: usize, max_taps: usize) {
+        let len = x_re.len().min(x_im.len());
+        self.d = d;
+        self.pad = (max_taps - 1).div_ceil(d);
+        self.outputs = len / d;
+        let size = self.outputs + self.pad + LANES;
+        self.re.resize_with(d, Vec::new);
+        self.im.resize_with(d, Vec::new);
+        for (phases, src) in [(&mut self.re, x_re), (&mut self.im, x_im)] {
+            for dst in phases.iter_mut() {
+                dst.clear();
+                dst.resize(size, 0.0);
+            }
+            for (j, chunk) in src.chunks_exact(d).enumerate() {
+                for (dst, &v) in phases.iter_mut().zip(chunk) {
+                    dst[self.pad + j] = v;
+                }
+            }
+        }
+    }
+
+    /// y[m] = sum_k taps[k] x[D m + D - 1 - k] for m < len / D (MATLAB's
+    /// filter(taps, 1, x) kept at D, 2D, 3D, ... in 1-based indices). Runs the
+    /// AVX2 + FMA build of the loop when the CPU has them (checked at run time).
+    pub(super) fn filter(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+            unsafe { self.filter_avx2_fma(taps, y_re, y_im) };
+            return;
+        }
+        self.filter_with::<false>(taps, y_re, y_im);
+    }
+
+    /// [`Self::filter_with`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn filter_avx2_fma(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+        self.filter_with::<true>(taps, y_re, y_im);
+    }
+
+    /// The filter loop: `LANES` outputs at a time accumulated in registers over all
+    /// taps (vectorises); `FMA` uses fused multiply-adds.
+    #[inline(always)]
+    fn filter_with<const FMA: bool>(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+        let d = self.d as isize;
+        let m_total = self.outputs.min(y_re.len()).min(y_im.len());
+        // per tap: polyphase component and offset of output 0
+        let mut plan = [(0usize, 0usize, 0.0f64, 0.0f64); MAX_TAPS];
+        let count = taps.len().min(MAX_TAPS);
+        for (k, (slot, t)) in plan.iter_mut().zip(taps).enumerate() {
+            let s = d - 1 - k as isize;
+            let (q, r) = (s.div_euclid(d), s.rem_euclid(d) as usize);
+            *slot = (r, (q + self.pad as isize) as usize, t.re, t.im);
+        }
+        let plan = &plan[..count];
+        let mut m = 0;
+        while m < m_total {
+            // four independent sums (re*re, im*im, re*im, im*re): short dependency chains
+            let (mut rr, mut ii) = ([0.0; LANES], [0.0; LANES]);
+            let (mut ri, mut ir) = ([0.0; LANES], [0.0; LANES]);
+            for &(r, off, cr, ci) in plan {
+                let at = off + m;
+                let (Some(pr), Some(pi)) = (
+                    self.re[r].get(at..at + LANES),
+                    self.im[r].get(at..at + LANES),
+                ) else {
+                    continue; // unreachable: the components are padded by LANES
+                };
+                for u in 0..LANES {
+                    if FMA {
+                        rr[u] = cr.mul_add(pr[u], rr[u]);
+                        ii[u] = ci.mul_add(pi[u], ii[u]);
+                        ri[u] = cr.mul_add(pi[u], ri[u]);
+                        ir[u] = ci.mul_add(pr[u], ir[u]);
+                    } else {
+                        rr[u] += cr * pr[u];
+                        ii[u] += ci * pi[u];
+                        ri[u] += cr * pi[u];
+                        ir[u] += ci * pr[u];
+                    }
+                }
+            }
+            let ar: [f64; LANES] = std::array::from_fn(|u| rr[u] - ii[u]);
+            let ai: [f64; LANES] = std::array::from_fn(|u| ri[u] + ir[u]);
+            let n = LANES.min(m_total - m);
+            y_re[m..m + n].copy_from_slice(&ar[..n]);
+            y_im[m..m + n].copy_from_slice(&ai[..n]);
+            m += LANES;
+        }
+    }
+}
