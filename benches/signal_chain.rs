@@ -76,10 +76,11 @@ fn main() {
     let probe =
         kurtogram(&cepstral_prewhiten(&blocks[0]).expect("block"), FS, None).expect("block");
     println!(
-        "rust: 1 s blocks at {FS} Hz, kurtogram max level {}, best band {:.0}..{:.0} Hz",
+        "rust: 1 s blocks at {FS} Hz, kurtogram max level {}, best band {:.0}..{:.0} Hz (SK {:.2})",
         probe.max_level,
         probe.band().0,
-        probe.band().1
+        probe.band().1,
+        probe.best.kurtosis
     );
     let only = std::env::args()
         .skip_while(|a| a != "--only")

@@ -23,10 +23,11 @@ rust_out=$(cargo bench --bench signal_chain --quiet -- "$@")
 echo "== python benches/python/signal_chain.py"
 py_out=$("$venv/bin/python" benches/python/signal_chain.py "$@")
 
-echo "$rust_out" | head -n 1
-echo "$py_out" | head -n 1
+echo "$rust_out"
+echo "$py_out"
 echo
-printf "%-18s %14s %14s %8s\n" "channels/s" "rust" "numpy/scipy" "ratio"
+echo "channels per CPU-second of one thread (the per-core figure; wall-clock figures above)"
+printf "%-18s %14s %14s %8s\n" "" "rust" "numpy/scipy" "ratio"
 for name in welch envelope_spectrum kurtogram whole_chain; do
     r=$(echo "$rust_out" | awk -v n="$name" '$1 == "rust" && $2 == n { print $3 }')
     p=$(echo "$py_out" | awk -v n="$name" '$1 == "python" && $2 == n { print $3 }')

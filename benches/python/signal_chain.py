@@ -8,7 +8,8 @@ same steps, same parameters:
                      -> squared envelope, mean removed, Hann, rfft
   kurtogram          a straightforward port of Antoni's Fast_Kurtogram (2007): the same
                      filters, scipy.signal.lfilter + decimation by slicing, levels to 6
-  whole_chain        cepstral pre-whitening -> kurtogram -> band -> envelope spectrum -> welch
+  whole_chain        cepstral pre-whitening (of the symmetric extension, as the Rust)
+                     -> kurtogram -> band -> envelope spectrum -> welch
 Prints channels per second (one channel = one 1 s block), single thread, per CPU-second
 of this thread (the per-core figure, fair on a shared machine) and per wall-second.
 """
@@ -122,11 +123,15 @@ def envelope_spectrum(x, fs, band):
 
 
 def prewhiten(x):
-    spec = np.fft.rfft(x)
+    """Cepstral pre-whitening IFFT(X / |X|) of the symmetric extension (as the Rust)."""
+    n = len(x)
+    spec = np.fft.rfft(np.concatenate([x, x[::-1]]))
     mag = np.abs(spec)
     spec = np.where(mag > 1e-12 * mag.max(), spec / np.maximum(mag, 1e-300), 0.0)
     spec[0] = 0.0
-    return np.fft.irfft(spec, len(x))
+    y = np.fft.irfft(spec, 2 * n)[:n]
+    y -= y.mean()
+    return y * (np.std(x) / np.std(y))
 
 
 def welch(x):
@@ -164,7 +169,7 @@ def main():
     _, _, best = kurtogram(prewhiten(blocks[0]), FS)
     lo, hi = best_band(best, FS)
     print(f"python: numpy {np.__version__}, scipy {__import__('scipy').__version__}, "
-          f"kurtogram max level {MAX_LEVEL}, best band {lo:.0f}..{hi:.0f} Hz")
+          f"kurtogram max level {MAX_LEVEL}, best band {lo:.0f}..{hi:.0f} Hz (SK {best[2]:.2f})")
     figures = [
         ("welch", channels_per_s(blocks, budget, welch)),
         ("envelope_spectrum",
