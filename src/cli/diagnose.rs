@@ -155,7 +155,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<()> {
     )
     .with_context(|| format!("diagnosing {} ({})", args.file.display(), input.channel))?;
     if let Some(path) = &args.plot {
-        super::diagnose_plot::plot(path, &d, &input, &config)?;
+        super::diagnose_plot::plot(path, &d, &input)?;
     }
     if args.json {
         let mut v = serde_json::to_value(&d)?;

@@ -40,16 +40,149 @@ pub(crate) fn register_fonts() {
 
 /// Draw the panels stacked vertically into one PNG at `path`.
 pub fn spectrum_panels(path: &Path, panels: &[SpectrumPanel]) -> Result<()> {
+    figure(path, panels, &[])
+}
+
+/// A heat map on a frequency axis: rows of cells that split [0, `max_hz`] evenly
+/// (row r has `rows[r].len()` cells), e.g. a kurtogram (one row per level).
+pub struct HeatmapPanel<'a> {
+    pub title: String,
+    /// Label of each row (top row first), e.g. `level 1.6 (bw 1875 Hz)`.
+    pub row_labels: &'a [String],
+    pub rows: &'a [Vec<f64>],
+    pub max_hz: f64,
+    /// A band to outline [Hz] and the row it belongs to, e.g. the chosen kurtogram cell.
+    pub highlight: Option<(usize, f64, f64)>,
+    /// Name of the colour scale, e.g. `spectral kurtosis`.
+    pub value_label: String,
+}
+
+/// Spectrum panels, then heat-map panels, stacked vertically into one PNG at `path`.
+pub fn figure(path: &Path, spectra: &[SpectrumPanel], heatmaps: &[HeatmapPanel]) -> Result<()> {
     register_fonts();
-    let height = 360 * panels.len().max(1) as u32;
-    let root = BitMapBackend::new(path, (1200, height)).into_drawing_area();
+    let count = (spectra.len() + heatmaps.len()).max(1);
+    let root = BitMapBackend::new(path, (1200, 380 * count as u32)).into_drawing_area();
     root.fill(&WHITE)?;
-    let areas = root.split_evenly((panels.len().max(1), 1));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
+    let areas = root.split_evenly((count, 1));
+    for (panel, area) in spectra.iter().zip(areas.iter()) {
         draw_spectrum(area, panel)?;
+    }
+    for (panel, area) in heatmaps.iter().zip(areas.iter().skip(spectra.len())) {
+        draw_heatmap(area, panel)?;
     }
     root.present()
         .with_context(|| format!("writing plot {}", path.display()))?;
+    Ok(())
+}
+
+/// Viridis-like colour of x in [0, 1] (five stops, linear in between).
+fn scale_color(x: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = x.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f).round().clamp(0.0, 255.0) as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &HeatmapPanel,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let n_rows = p.rows.len().max(1);
+    let max_hz = if p.max_hz.is_finite() && p.max_hz > 0.0 {
+        p.max_hz
+    } else {
+        1.0
+    };
+    let top = p
+        .rows
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let (plot_area, scale_area) = area.split_horizontally(1100);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .caption(&p.title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(150)
+        // Row r (top first) spans [c - 0.5, c + 0.5], c = n_rows - 1 - r: integer ticks
+        // fall on row centres.
+        .build_cartesian_2d(0.0..max_hz, -0.5..n_rows as f64 - 0.5)?;
+    let labels = p.row_labels;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("frequency [Hz]")
+        .y_labels(n_rows + 1)
+        .y_label_formatter(&|y: &f64| {
+            let r = n_rows as f64 - 1.0 - y.round();
+            if (y - y.round()).abs() < 1e-6 && r >= 0.0 {
+                labels.get(r as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    let color = |v: f64| {
+        let x = if v.is_finite() {
+            (v / top).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        scale_color(x)
+    };
+    for (r, row) in p.rows.iter().enumerate() {
+        let y0 = (n_rows - 1 - r) as f64 - 0.5;
+        let width = max_hz / row.len().max(1) as f64;
+        chart.draw_series(row.iter().enumerate().map(|(b, &v)| {
+            let x0 = b as f64 * width;
+            Rectangle::new([(x0, y0), (x0 + width, y0 + 1.0)], color(v).filled())
+        }))?;
+    }
+    if let Some((r, lo, hi)) = p.highlight {
+        let y0 = (n_rows.saturating_sub(1 + r)) as f64 - 0.5;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(lo, y0), (hi, y0 + 1.0)],
+            RED.stroke_width(3),
+        )))?;
+    }
+    // Colour scale.
+    let mut scale = ChartBuilder::on(&scale_area)
+        .margin(10)
+        .margin_top(40)
+        .y_label_area_size(50)
+        .x_label_area_size(40)
+        .build_cartesian_2d(0.0..1.0, 0.0..top)?;
+    scale
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(p.value_label.as_str())
+        .label_style(("sans-serif", 12))
+        .draw()?;
+    let steps = 64;
+    scale.draw_series((0..steps).map(|i| {
+        let (a, b) = (
+            top * i as f64 / steps as f64,
+            top * (i + 1) as f64 / steps as f64,
+        );
+        Rectangle::new([(0.0, a), (1.0, b)], color(0.5 * (a + b)).filled())
+    }))?;
     Ok(())
 }
 

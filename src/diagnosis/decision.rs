@@ -223,9 +223,12 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
         .filter(|v| v.fit.family != family)
         .map(|v| v.score)
         .fold(0.0, f64::max);
-    let others_detected = verdicts
+    let others: Vec<&str> = verdicts
         .iter()
-        .any(|v| v.detected && v.fit.family != family);
+        .filter(|v| v.detected && v.fit.family != family)
+        .map(|v| v.fit.family.name())
+        .collect();
+    let others_detected = !others.is_empty();
     let ratio = if best.score > 0.0 {
         second / best.score
     } else {
@@ -248,9 +251,9 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
                 100.0 * ratio,
                 100.0 * limit,
                 if others_detected {
-                    ", another family is detected too"
+                    format!(", also detected: {}", others.join(", "))
                 } else {
-                    ""
+                    String::new()
                 }
             ),
         };
@@ -269,10 +272,17 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
     }
 }
 
+/// Path confidence from which one path alone may name a race fault (strength >= 0.8,
+/// i.e. a score of about 6.4: several lines well past the pair threshold, no competitor).
+pub const SINGLE_PATH_CONFIDENCE: f64 = 0.8;
+
 /// Combine the verdicts of several paths (M1 raw, M2 pre-whitened, M3 band):
-/// paths naming two different faults -> `none` (conflict); otherwise the named fault
-/// with confidence = mean confidence of the agreeing paths x sqrt(agreeing / run).
-/// Ball and cage need at least two agreeing paths when two or more ran.
+/// - paths naming two different faults -> `none` (conflict);
+/// - a fault needs at least two agreeing paths when two or more ran (one path against
+///   the others' `none` is a disagreement -> `none`), except an inner- or outer-race
+///   verdict whose single path is strong and unambiguous (path confidence >=
+///   [`SINGLE_PATH_CONFIDENCE`]); a cage fault needs all paths;
+/// - confidence = mean confidence of the agreeing paths x sqrt(agreeing / run).
 pub fn combine_paths(paths: &[PathVerdict]) -> (Fault, f64, String) {
     let named: Vec<&PathVerdict> = paths.iter().filter(|p| p.fault != Fault::None).collect();
     let Some(first) = named.first() else {
@@ -289,13 +299,22 @@ pub fn combine_paths(paths: &[PathVerdict]) -> (Fault, f64, String) {
     }
     let n_run = paths.len().max(1) as f64;
     let n_agree = named.len() as f64;
-    if matches!(first.fault, Fault::Ball | Fault::Cage) && paths.len() >= 2 && named.len() < 2 {
+    let strong_single = matches!(first.fault, Fault::InnerRace | Fault::OuterRace)
+        && named.iter().any(|p| p.confidence >= SINGLE_PATH_CONFIDENCE);
+    let needed = match first.fault {
+        Fault::Cage => paths.len(),
+        _ if strong_single => 1,
+        _ => paths.len().min(2),
+    };
+    if named.len() < needed {
         return (
             Fault::None,
             0.0,
             format!(
-                "{:?} seen by one path only: not enough for this family",
-                first.fault
+                "{:?} seen by {} of {} paths (needs {needed}): no diagnosis",
+                first.fault,
+                named.len(),
+                paths.len()
             ),
         );
     }

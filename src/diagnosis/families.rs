@@ -147,7 +147,8 @@ pub fn family_lines(family: FaultFamily, orders: &FaultOrders, harmonics: u32) -
 /// - inner race: every multiple of f_r - FTF (= BPFI / Nb: one given ball meeting the
 ///   defect) and h x BPFI +- 1, 2 f_r;
 /// - outer race: every multiple of FTF (= BPFO / Nb: one given ball passing the defect);
-/// - ball: all 2 x BSF harmonics +- FTF and all odd BSF multiples;
+/// - ball: all 2 x BSF harmonics +- FTF, all odd BSF multiples, and the first
+///   `harmonics` multiples of FTF (the envelope's own cage-rate modulation);
 /// - cage: only its `harmonics` searched harmonics (a cage comb would cover BPFO).
 pub fn extended_comb(
     family: FaultFamily,
@@ -191,6 +192,7 @@ pub fn extended_comb(
                 out.push(k * orders.bsf * unit);
                 k += 2.0;
             }
+            out.extend((1..=harmonics).map(|h| f64::from(h) * orders.ftf * unit));
         }
         FaultFamily::Cage => {
             out.extend((1..=harmonics).map(|h| f64::from(h) * orders.ftf * unit));

@@ -18,6 +18,21 @@ pub struct Expectation {
     pub defect_curve: DefectCurve,
 }
 
+impl Expectation {
+    /// From the model's curve points (defect_m, predicted amplitude [m/s^2]), e.g.
+    /// `model::expected_lines::defect_amplitude_curve`, for `family` (inner race for the
+    /// article's model).
+    pub fn from_curve_points(
+        family: FaultFamily,
+        points: &[(f64, f64)],
+    ) -> Result<Expectation, super::severity::CurveError> {
+        Ok(Expectation {
+            family,
+            defect_curve: DefectCurve::new(points)?,
+        })
+    }
+}
+
 /// One family as reported (from the primary path).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FamilyReport {
@@ -101,9 +116,9 @@ pub struct PathReport {
     /// Per family: (family, detected, score).
     pub scores: Vec<(FaultFamily, bool, f64)>,
     #[serde(skip)]
-    pub(crate) families: Vec<FamilyReport>,
+    pub families: Vec<FamilyReport>,
     #[serde(skip)]
-    pub(crate) spectrum: Spectrum,
+    pub spectrum: Spectrum,
 }
 
 /// Everything one diagnosis found.
