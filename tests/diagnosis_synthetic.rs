@@ -249,6 +249,9 @@ fn unusable_input_is_an_error() {
         err.to_string().contains("Nyquist") || err.to_string().contains("above"),
         "{err}"
     );
+    // 2 kHz cannot hold a demodulation band above 2 x BPFI (~334 Hz) of a 30 Hz shaft.
+    let err = analyze(&x, 2_000.0, Unit::G, SHAFT_HZ, b, &c, None).unwrap_err();
+    assert!(err.to_string().contains("too low"), "{err}");
     assert!(analyze(&x[..100], FS, Unit::G, SHAFT_HZ, b, &c, None).is_err());
     let mut bad = x.clone();
     bad[7] = f64::INFINITY;
@@ -284,4 +287,107 @@ fn report_serialises_with_the_promised_fields() {
         assert!(v["severity"].get(key).is_some(), "severity misses {key}");
     }
     assert_eq!(v["severity"]["calibrated"], false);
+}
+
+/// A tally over many seeds and traps: every case has a set of acceptable answers; a
+/// named family outside it is a wrong family. Prints the counts; fails on any wrong one.
+#[test]
+fn trap_tally_names_no_wrong_family() {
+    let o = orders("SKF-6205");
+    let mut cases: Vec<(String, Vec<f64>, f64, Vec<Fault>)> = Vec::new();
+    let ir_ok = vec![Fault::InnerRace, Fault::None];
+    let or_ok = vec![Fault::OuterRace, Fault::None];
+    for seed in 0..4u64 {
+        let ir = fault_signal(o.bpfi * SHAFT_HZ, SHAFT_HZ, 0.8, -6.0, 100 + seed);
+        let or = fault_signal(1.01 * o.bpfo * SHAFT_HZ, 0.0, 0.0, -6.0, 200 + seed);
+        let ball = fault_signal(
+            2.0 * o.bsf * SHAFT_HZ,
+            o.ftf * SHAFT_HZ,
+            0.7,
+            -3.0,
+            300 + seed,
+        );
+        cases.push((
+            format!("IR seed {seed}"),
+            ir.clone(),
+            SHAFT_HZ,
+            ir_ok.clone(),
+        ));
+        cases.push((
+            format!("OR seed {seed}"),
+            or.clone(),
+            SHAFT_HZ,
+            or_ok.clone(),
+        ));
+        let ball_ok = vec![Fault::Ball, Fault::None];
+        cases.push((format!("ball seed {seed}"), ball, SHAFT_HZ, ball_ok));
+        for f in [0.93, 1.07] {
+            cases.push((
+                format!("IR seed {seed} rpm x{f}"),
+                ir.clone(),
+                SHAFT_HZ * f,
+                vec![Fault::None],
+            ));
+            cases.push((
+                format!("OR seed {seed} rpm x{f}"),
+                or.clone(),
+                SHAFT_HZ * f,
+                vec![Fault::None],
+            ));
+        }
+        cases.push((
+            format!("noise seed {seed}"),
+            white_noise(N, 0.05, 400 + seed),
+            SHAFT_HZ,
+            vec![Fault::None],
+        ));
+        // Electrical: noise amplitude-modulated at 2 x 60 Hz and 60 Hz.
+        let mains: Vec<f64> = white_noise(N, 0.05, 500 + seed)
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let t = i as f64 / FS;
+                v * (1.0 + 0.5 * (TAU * 120.0 * t).cos() + 0.3 * (TAU * 60.0 * t).cos())
+            })
+            .collect();
+        cases.push((
+            format!("mains seed {seed}"),
+            mains,
+            SHAFT_HZ,
+            vec![Fault::None],
+        ));
+        let odd = fault_signal(
+            (4.2 + 0.1 * seed as f64) * SHAFT_HZ,
+            0.0,
+            0.0,
+            0.0,
+            600 + seed,
+        );
+        cases.push((
+            format!("no-family line seed {seed}"),
+            odd,
+            SHAFT_HZ,
+            vec![Fault::None],
+        ));
+    }
+    let (mut wrong, mut named) = (Vec::new(), 0);
+    for (name, x, shaft, ok) in &cases {
+        let d = diagnose(x, "SKF-6205", *shaft);
+        if d.fault != Fault::None {
+            named += 1;
+            eprintln!("  {name}: {:?} ({:.2})", d.fault, d.confidence);
+        }
+        if !ok.contains(&d.fault) {
+            wrong.push(format!(
+                "{name}: {:?} ({:.2}) {}",
+                d.fault, d.confidence, d.reason
+            ));
+        }
+    }
+    eprintln!(
+        "trap tally: {} cases, {named} named a fault, {} wrong family",
+        cases.len(),
+        wrong.len()
+    );
+    assert!(wrong.is_empty(), "wrong families: {wrong:#?}");
 }

@@ -49,6 +49,16 @@ pub fn analyze(
             });
         }
     }
+    let fastest = FaultFamily::ALL
+        .iter()
+        .map(|&f| family_orders(f, &orders).0)
+        .fold(0.0, f64::max)
+        * shaft_hz
+        * config.slip_max;
+    let need_fs = 8.0 * 2.0 * fastest;
+    if fs < need_fs {
+        return Err(DiagnosisError::SampleRateTooLow { fs, need_fs });
+    }
     let scale = unit.to_m_s2();
     let accel: Vec<f64> = samples.iter().map(|x| x * scale).collect();
     let levels = overall_levels(&accel, fs, config)?;

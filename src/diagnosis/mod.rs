@@ -63,6 +63,11 @@ pub enum DiagnosisError {
         limit_hz: f64,
         fs: f64,
     },
+    #[error(
+        "sample rate {fs} Hz is too low for envelope analysis of these lines: the band must lie \
+         above them, so fs must exceed 8 x the 2nd harmonic of the fastest family ({need_fs:.0} Hz)"
+    )]
+    SampleRateTooLow { fs: f64, need_fs: f64 },
     #[error("invalid analysis settings: {0}")]
     BadConfig(String),
     #[error(
