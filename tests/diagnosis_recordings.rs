@@ -163,7 +163,8 @@ impl Tally {
     }
 }
 
-/// Segments of each record, the other channels, other speeds and wrong speeds. A wrong
+/// Segments of each record, the other channels, the other bearing's geometry, other
+/// speeds and wrong speeds. A wrong
 /// speed (+-5..10 %) puts every true line outside the slip window, so any named family
 /// there counts as wrong. Prints the table; fails when more than 3 % of the runs name a
 /// wrong family or any wrong family comes with confidence > 0.5.
@@ -194,6 +195,24 @@ fn robustness_no_confident_wrong_family() {
             if let Ok(c) = rec.channel(Some(ch)) {
                 let d = run(&c.samples, fs, shaft, r.bearing);
                 t.add(format!("{name} channel {ch}"), r.truth, &d);
+            }
+        }
+        // The other bearing of the rig (fan end, healthy in these records): its geometry
+        // on the same signals must not name a fault (the drive-end fault's lines are
+        // look-alikes for it).
+        if r.bearing == "SKF-6205" {
+            let rec = read_recording(common::recording_path(r.file)).unwrap();
+            for ch in ["DE", "FE"] {
+                if let Ok(c) = rec.channel(Some(ch)) {
+                    let d = run(&c.samples, fs, shaft, "SKF-6203");
+                    let case = format!("{name} channel {ch} as SKF-6203");
+                    let truth = if d.fault == Fault::None {
+                        r.truth
+                    } else {
+                        None
+                    };
+                    t.add(case, truth, &d);
+                }
             }
         }
         // Other speeds: rate and speed scaled together (every frequency scales).

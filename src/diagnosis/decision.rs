@@ -137,15 +137,25 @@ fn inherit_carrier_weights(fit: &mut FamilyFit) {
 /// - cage: >= 3 harmonics.
 ///
 /// All counts are at ONE common slip, weighted (a shared line counts 0.5, a line in
-/// a masked look-alike window 0), and at least one harmonic must be claimed by no other
-/// family.
+/// a masked look-alike window 0); at least one harmonic must be claimed by no other
+/// family, and the fundamental's group (the fundamental, or one of its sidebands) must be
+/// present unless >= 3 harmonics are: two higher harmonics alone are more likely a
+/// coincidence with lines of another source (e.g. k x BPFI - m x f_r of another bearing).
 pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdict {
     inherit_carrier_weights(&mut fit);
     let (mut score, mut harmonic_score) = (0.0, 0.0);
     let (mut harmonics_found, mut sidebands_found) = (0.0, 0.0);
     let mut strong_fundamental = false;
     let mut unshared_harmonic = false;
+    let mut first_group = false;
     for l in fit.lines.iter().filter(|l| l.significant) {
+        first_group |= l.weight > 0.0
+            && matches!(
+                l.kind,
+                LineKind::Harmonic { h: 1 }
+                    | LineKind::Sideband { h: 1, .. }
+                    | LineKind::Support { k: 1 }
+            );
         let evidence = l.weight * kind_weight(&l.kind) * line_evidence(l.ratio, thresholds.pair);
         score += evidence;
         match l.kind {
@@ -161,6 +171,7 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
         }
     }
     let detected = unshared_harmonic
+        && (first_group || harmonics_found >= 3.0)
         && match fit.family {
             FaultFamily::InnerRace => {
                 harmonics_found >= 2.0 || (strong_fundamental && sidebands_found >= 1.0)
