@@ -2,6 +2,13 @@
 //! trains ringing a resonance, in noise down to -10 dB SNR, and look-alike traps
 //! (white noise, shaft harmonics, a line of no family, a wrong speed, a bearing whose
 //! BPFI - f_r lies next to its 2 x BSF).
+//!
+//! Signals of the model's simulator fit the same mould: pass its housing acceleration
+//! with `Unit::MetersPerSecondSquared`, its rate and shaft speed, the model bearing
+//! (e.g. `DFM-85`), and optionally
+//! `Expectation::from_curve_points(FaultFamily::InnerRace, &defect_amplitude_curve)` for
+//! the equivalent defect size; expect `Fault::InnerRace` (or `Fault::None` for a
+//! healthy run) as in the tests below.
 
 use bearing_monitor::bearing::{Catalog, FaultOrders};
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Diagnosis, Fault, Level, Unit};

@@ -20,11 +20,19 @@
 //!    with cells = every bin swept by every harmonic of every family over the slip range;
 //!    `pair` = ln(m) + 0.5 ln(families x slips x line pairs / alpha), so that two lines of
 //!    one family at one slip are a false alarm with probability alpha.
-//! 6. Harmonic consistency per family (see [`decision::judge_family`]), lines claimed by
-//!    two families weigh 0.5, a margin between the best and the second family, stricter
-//!    rules for ball and cage, then agreement across the paths ([`decision::combine_paths`]):
-//!    two paths naming different faults give `none`.
-//! 7. Severity (see [`severity`]): ok < 0.5 <= warn < 0.75 <= error.
+//! 6. Harmonic consistency per family at one common slip ([`decision::judge_family`]):
+//!    >= 2 harmonics (inner race also: the fundamental past `single` + a shaft sideband;
+//!    ball: + a cage sideband, or 3; cage: 3), one of them claimed by no
+//!    other family, and the fundamental's group present (or >= 3 harmonics).
+//! 7. Greedy explaining-away ([`decision::explain_away`]): the family with the strongest
+//!    harmonic comb explains its physical comb (inner race: all multiples of f_r - FTF and
+//!    +-f_r sidebands; outer race: all multiples of FTF; ball: 2 x BSF +- FTF, odd BSF);
+//!    lines of weaker families on it count half. Sidebands weigh no more than their carrier.
+//! 8. Margin: the second family's score must stay below `max_score_ratio` (0.5) of the best
+//!    (ball and cage: half that, and no other family detected), else `none`.
+//! 9. Paths ([`decision::combine_paths`]): two paths naming different faults -> `none`; a
+//!    fault needs two agreeing paths, or one very strong race-fault path; cage needs all.
+//! 10. Severity (see [`severity`]): ok < 0.5 <= warn < 0.75 <= error.
 
 pub mod config;
 pub mod decision;
