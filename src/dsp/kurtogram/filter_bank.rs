@@ -74,11 +74,27 @@ pub(super) struct Polyphase {
     d: usize,
     pad: usize,
     outputs: usize,
+    /// The input is real (imaginary part zero): half the multiplications.
+    real: bool,
 }
 
 impl Polyphase {
-    pub(super) fn load(&mut self, x_re: &[f64], x_im: &[f64], d: usize, max_taps: usize) {
-        let len = x_re.len().min(x_im.len());
+    /// Loads `x_re + j x_im`; `real` declares x_im all zero (it is then not read).
+    pub(super) fn load(
+        &mut self,
+        x_re: &[f64],
+        x_im: &[f64],
+        real: bool,
+        d: usize,
+        max_taps: usize,
+    ) {
+        let len = if real {
+            x_re.len()
+        } else {
+            x_re.len().min(x_im.len())
+        };
+        let x_im = if real { &[][..] } else { x_im };
+        self.real = real;
         self.d = d;
         self.pad = (max_taps - 1).div_ceil(d);
         self.outputs = len / d;
@@ -108,20 +124,34 @@ impl Polyphase {
             unsafe { self.filter_avx2_fma(taps, y_re, y_im) };
             return;
         }
-        self.filter_with::<false>(taps, y_re, y_im);
+        if self.real {
+            self.filter_with::<false, true>(taps, y_re, y_im);
+        } else {
+            self.filter_with::<false, false>(taps, y_re, y_im);
+        }
     }
 
     /// [`Self::filter_with`] compiled for AVX2 + FMA. Safety: the CPU must have both.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn filter_avx2_fma(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        self.filter_with::<true>(taps, y_re, y_im);
+        if self.real {
+            self.filter_with::<true, true>(taps, y_re, y_im);
+        } else {
+            self.filter_with::<true, false>(taps, y_re, y_im);
+        }
     }
 
     /// The filter loop: `LANES` outputs at a time accumulated in registers over all
-    /// taps (vectorises); `FMA` uses fused multiply-adds.
+    /// taps (vectorises); `FMA` uses fused multiply-adds, `REAL` skips the zero
+    /// imaginary part of a real input.
     #[inline(always)]
-    fn filter_with<const FMA: bool>(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
+    fn filter_with<const FMA: bool, const REAL: bool>(
+        &self,
+        taps: &[Complex64],
+        y_re: &mut [f64],
+        y_im: &mut [f64],
+    ) {
         let d = self.d as isize;
         let m_total = self.outputs.min(y_re.len()).min(y_im.len());
         // per tap: polyphase component and offset of output 0
@@ -147,7 +177,15 @@ impl Polyphase {
                     continue; // unreachable: the components are padded by LANES
                 };
                 for u in 0..LANES {
-                    if FMA {
+                    if REAL {
+                        if FMA {
+                            rr[u] = cr.mul_add(pr[u], rr[u]);
+                            ir[u] = ci.mul_add(pr[u], ir[u]);
+                        } else {
+                            rr[u] += cr * pr[u];
+                            ir[u] += ci * pr[u];
+                        }
+                    } else if FMA {
                         rr[u] = cr.mul_add(pr[u], rr[u]);
                         ii[u] = ci.mul_add(pi[u], ii[u]);
                         ri[u] = cr.mul_add(pi[u], ri[u]);

@@ -204,7 +204,7 @@ pub fn kurtogram(signal: &[f64], fs: f64, max_level: Option<usize>) -> Result<Ku
         let mut row = Vec::with_capacity(2 * bands);
         for b in 0..bands {
             let (xr, xi) = (&cur_re[b * len..][..len], &cur_im[b * len..][..len]);
-            poly.load(xr, xi, 2, bank.max_taps());
+            poly.load(xr, xi, k == 0, 2, bank.max_taps());
             for (branch, taps) in [&bank.h, &bank.g].into_iter().enumerate() {
                 let at = (2 * b + branch) * half;
                 let (or, oi) = (&mut next_re[at..at + half], &mut next_im[at..at + half]);
@@ -234,7 +234,7 @@ pub fn kurtogram(signal: &[f64], fs: f64, max_level: Option<usize>) -> Result<Ku
             let mut row = Vec::with_capacity(3 * bands);
             for b in 0..bands {
                 let (xr, xi) = (&cur_re[b * len..][..len], &cur_im[b * len..][..len]);
-                poly.load(xr, xi, 3, bank.max_taps());
+                poly.load(xr, xi, k == 0, 3, bank.max_taps());
                 for taps in &bank.h3 {
                     let (or, oi) = (&mut y_re[..third], &mut y_im[..third]);
                     poly.filter(taps, or, oi);

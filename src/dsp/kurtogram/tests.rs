@@ -22,27 +22,34 @@ fn naive(x: &[Complex64], taps: &[Complex64], d: usize) -> Vec<Complex64> {
 fn polyphase_filter_matches_direct_convolution() {
     let bank = FilterBank::antoni();
     for len in [5, 31, 100, 2500] {
-        let re = white_noise(len, 1.0, 1);
-        let im = white_noise(len, 1.0, 2);
-        let x: Vec<Complex64> = re
-            .iter()
-            .zip(&im)
-            .map(|(&a, &b)| Complex64::new(a, b))
-            .collect();
-        let mut poly = Polyphase::default();
-        for (taps, d) in [
-            (&bank.h, 2),
-            (&bank.g, 2),
-            (&bank.h3[1], 3),
-            (&bank.h3[2], 3),
-        ] {
-            poly.load(&re, &im, d, bank.max_taps());
-            let (mut yr, mut yi) = (vec![0.0; len / d], vec![0.0; len / d]);
-            poly.filter(taps, &mut yr, &mut yi);
-            let want = naive(&x, taps, d);
-            assert_eq!(want.len(), yr.len());
-            for (m, w) in want.iter().enumerate() {
-                assert!((w.re - yr[m]).abs() < 1e-12 && (w.im - yi[m]).abs() < 1e-12);
+        for real in [false, true] {
+            let re = white_noise(len, 1.0, 1);
+            let im = if real {
+                vec![0.0; len]
+            } else {
+                white_noise(len, 1.0, 2)
+            };
+            let x: Vec<Complex64> = re
+                .iter()
+                .zip(&im)
+                .map(|(&a, &b)| Complex64::new(a, b))
+                .collect();
+            let mut poly = Polyphase::default();
+            for (taps, d) in [
+                (&bank.h, 2),
+                (&bank.g, 2),
+                (&bank.h3[1], 3),
+                (&bank.h3[2], 3),
+            ] {
+                poly.load(&re, if real { &[] } else { &im }, real, d, bank.max_taps());
+                let (mut yr, mut yi) = (vec![0.0; len / d], vec![0.0; len / d]);
+                poly.filter(taps, &mut yr, &mut yi);
+                let want = naive(&x, taps, d);
+                assert_eq!(want.len(), yr.len());
+                for (m, w) in want.iter().enumerate() {
+                    let got = Complex64::new(yr[m], yi[m]);
+                    assert!((w - got).norm() < 1e-12, "{len} {real} {d} {m}");
+                }
             }
         }
     }
