@@ -21,9 +21,9 @@
 //!    `pair` = ln(m) + 0.5 ln(families x slips x line pairs / alpha), so that two lines of
 //!    one family at one slip are a false alarm with probability alpha.
 //! 6. Harmonic consistency per family at one common slip ([`decision::judge_family`]):
-//!    >= 2 harmonics (inner race also: the fundamental past `single` + a shaft sideband;
+//!    at least 2 harmonics (inner race also: the fundamental past `single` + a shaft sideband;
 //!    ball: + a cage sideband, or 3; cage: 3), one of them claimed by no
-//!    other family, and the fundamental's group present (or >= 3 harmonics).
+//!    other family, and the fundamental's group present (or at least 3 harmonics).
 //! 7. Greedy explaining-away ([`decision::explain_away`]): the family with the strongest
 //!    harmonic comb explains its physical comb (inner race: all multiples of f_r - FTF and
 //!    +-f_r sidebands; outer race: all multiples of FTF; ball: 2 x BSF +- FTF, odd BSF);

@@ -19,7 +19,7 @@ use super::recording::{Channel, Recording, SampleRateSource, Unit};
 /// Largest relative deviation of one time step from the median step.
 pub const UNIFORM_SPACING_TOLERANCE: f64 = 0.01;
 
-const TIME_COLUMNS: [&str; 3] = ["t", "time", "time_s"];
+const TIME_COLUMNS: [&str; 4] = ["t", "t_s", "time", "time_s"];
 
 /// Reads a CSV file held in memory; `source` names it in errors and the result.
 pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadError> {
@@ -96,9 +96,17 @@ fn error_line(e: &::csv::Error) -> u64 {
     e.position().map_or(0, |p| p.line())
 }
 
-/// `"accel [g]"` -> (`"accel"`, G); a name without a known bracketed unit keeps it all.
+/// `"accel [g]"` -> (`"accel"`, G); a unit suffix in the name (`sensor_accel_m_s2`,
+/// `accel_g`, as `bearing simulate --csv` writes) is read too and the name kept whole;
+/// a name without a known unit keeps it all.
 fn split_unit(header: &str) -> (String, Unit) {
     let header = header.trim();
+    if header.ends_with("_m_s2") {
+        return (header.to_string(), Unit::MetersPerSecond2);
+    }
+    if header.ends_with("_g") {
+        return (header.to_string(), Unit::G);
+    }
     for (open, close) in [('[', ']'), ('(', ')')] {
         if let Some(inner) = header.strip_suffix(close) {
             if let Some((name, unit)) = inner.rsplit_once(open) {
