@@ -1,9 +1,12 @@
 //! `bearing diagnose`: read a recording, run `diagnosis::analyze`, print text or JSON,
 //! optionally plot the envelope spectrum and the kurtogram.
 
-use crate::bearing::Catalog;
-use crate::diagnosis::{self, AnalysisConfig, BandChoice, Diagnosis, Fault, Unit};
+use crate::bearing::{Bearing, Catalog};
+use crate::diagnosis::{
+    self, AnalysisConfig, BandChoice, Diagnosis, Expectation, Fault, FaultFamily, Unit,
+};
 use crate::io::{read_recording, SampleRateSource};
+use crate::model::{defect_amplitude_curve_with, ModelConfig, ModelKind};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -39,6 +42,16 @@ pub struct DiagnoseArgs {
     /// Write a PNG: envelope spectrum with the family lines, and the kurtogram.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Radial bearing load for the model's amplitude-versus-defect curve [N].
+    #[arg(long, default_value_t = 50.0)]
+    pub load_n: f64,
+    /// Calibration gain for this machine (from a known state): measured line amplitude x
+    /// gain = the model's amplitude. Without it the equivalent defect size is relative.
+    #[arg(long)]
+    pub calibration_gain: Option<f64>,
+    /// Do not run the defect model (no equivalent defect size).
+    #[arg(long)]
+    pub no_model: bool,
 }
 
 fn parse_band(s: &str) -> std::result::Result<(f64, f64), String> {
@@ -136,14 +149,47 @@ pub fn config_of(args: &DiagnoseArgs) -> AnalysisConfig {
             None => BandChoice::Kurtogram,
         },
         prewhiten: !args.no_prewhiten,
+        calibration_gain: args.calibration_gain,
         ..AnalysisConfig::default()
     }
+}
+
+/// Defect sizes at which the model's amplitude-versus-defect curve is evaluated [m].
+const CURVE_DEFECTS_M: [f64; 6] = [0.5e-6, 1e-6, 2e-6, 4e-6, 8e-6, 16e-6];
+
+/// The model's expectation at this speed and load: the 1 x BPFI amplitude versus the
+/// inner-race defect size (reduced model, 1 s per point), for the severity inversion.
+pub fn model_expectation(bearing: &Bearing, rpm: f64, load_n: f64) -> Result<Expectation> {
+    let mut config = ModelConfig::at(rpm, load_n);
+    config.model = ModelKind::Reduced;
+    config.output.duration_s = 1.0;
+    let mut points = defect_amplitude_curve_with(bearing, &config, &CURVE_DEFECTS_M)
+        .with_context(|| format!("model curve at {rpm:.0} r/min, {load_n} N"))?;
+    // A defect deeper than the contact deflection unloads the ball and the line stops
+    // growing: keep the part of the curve that can be inverted.
+    let increasing = 1 + points.windows(2).take_while(|w| w[1].1 > w[0].1).count();
+    points.truncate(increasing);
+    Ok(Expectation::from_curve_points(
+        FaultFamily::InnerRace,
+        &points,
+    )?)
 }
 
 pub fn run(args: &DiagnoseArgs) -> Result<()> {
     let bearing = Catalog::builtin().get(&args.bearing)?;
     let input = load_input(args)?;
     let config = config_of(args);
+    let expectation = if args.no_model {
+        None
+    } else {
+        match model_expectation(bearing, input.shaft_hz * 60.0, args.load_n) {
+            Ok(e) => Some(e),
+            Err(e) => {
+                tracing::warn!("no model expectation, severity from line excess only: {e:#}");
+                None
+            }
+        }
+    };
     let d = diagnosis::analyze(
         &input.samples,
         input.fs,
@@ -151,7 +197,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<()> {
         input.shaft_hz,
         bearing,
         &config,
-        None,
+        expectation.as_ref(),
     )
     .with_context(|| format!("diagnosing {} ({})", args.file.display(), input.channel))?;
     if let Some(path) = &args.plot {
