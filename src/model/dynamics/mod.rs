@@ -220,7 +220,9 @@ pub(crate) fn ball_on_defect(defect: Option<&Defect>, psi0: f64, balls: usize) -
     let r = -psi0 * d.inverse_ball_spacing();
     let k = (r + 0.5f64.copysign(r)) as i64;
     let j = (if k < 0 { k + balls as i64 } else { k }).clamp(0, balls as i64 - 1) as usize;
-    let psi = wrap_pi(psi0 + j as f64 * spacing);
+    // Ball j sits k spacings ahead of ball 0 (modulo a whole turn): its angle from the
+    // defect centre is psi0 + k spacing, already in [-spacing/2, spacing/2] (no wrap).
+    let psi = psi0 + k as f64 * spacing;
     if psi.abs() <= d.half_span_rad() {
         (j, d.depth_m(psi))
     } else {
