@@ -12,6 +12,7 @@
 //! ends, over about 2 / taper_hz seconds (taper_hz = max(5 % of the bandwidth, 2 bins)).
 
 use super::filter::BandMask;
+use super::spectrum::windowed_amplitude_spectrum;
 use super::{check_signal, fft, DspError, Spectrum, Window};
 use fft::Complex64;
 
@@ -135,33 +136,19 @@ pub fn spectrum_of_envelope(envelope: &[f64], fs: f64, max_hz: f64) -> Result<Sp
     check_signal(envelope, fs, 4)?;
     let n = envelope.len();
     let mean = envelope.iter().sum::<f64>() / n as f64;
-    let table = Window::Hann.table(n);
-    let gain = table.sum;
-    let windowed: Vec<f64> = envelope
-        .iter()
-        .zip(&table.coefficients)
-        .map(|(e, w)| (e - mean) * w)
-        .collect();
-    let bins = fft::rfft(&windowed);
     let df = fs / n as f64;
-    let keep = if max_hz.is_finite() && max_hz >= 0.0 {
-        ((max_hz / df).floor() as usize + 1).min(bins.len())
+    let max_bins = if max_hz.is_finite() && max_hz >= 0.0 {
+        (max_hz / df).floor() as usize + 1
     } else {
-        bins.len()
+        usize::MAX
     };
-    let values = bins[..keep]
-        .iter()
-        .enumerate()
-        .map(|(k, c)| {
-            let single = k == 0 || (n % 2 == 0 && k == n / 2);
-            c.norm() * if single { 1.0 } else { 2.0 } / gain
-        })
-        .collect();
-    Ok(Spectrum {
-        start_hz: 0.0,
-        step_hz: df,
-        values,
-    })
+    windowed_amplitude_spectrum(
+        envelope.iter().map(|e| e - mean),
+        n,
+        fs,
+        Window::Hann,
+        max_bins,
+    )
 }
 
 #[cfg(test)]

@@ -108,20 +108,31 @@ impl Spectrum {
 /// bin centre reads A (the window's coherent gain is divided out). The mean is kept.
 pub fn amplitude_spectrum(signal: &[f64], fs: f64, window: Window) -> Result<Spectrum, DspError> {
     check_signal(signal, fs, 2)?;
-    let n = signal.len();
+    windowed_amplitude_spectrum(signal.iter().copied(), signal.len(), fs, window, usize::MAX)
+}
+
+/// The shared core of the amplitude spectra: window `n` samples, FFT, scale to
+/// single-sided amplitude (DC and an even-length Nyquist bin are not doubled), keep at
+/// most `max_bins` bins. The caller has checked the input.
+pub(crate) fn windowed_amplitude_spectrum(
+    samples: impl Iterator<Item = f64>,
+    n: usize,
+    fs: f64,
+    window: Window,
+    max_bins: usize,
+) -> Result<Spectrum, DspError> {
     let table = window.table(n);
     let gain = table.sum;
-    let windowed: Vec<f64> = signal
-        .iter()
+    let windowed: Vec<f64> = samples
         .zip(&table.coefficients)
         .map(|(x, w)| x * w)
         .collect();
     let bins = fft::rfft(&windowed);
-    let values = bins
+    let keep = max_bins.min(bins.len());
+    let values = bins[..keep]
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            // DC and (even n) Nyquist are not doubled.
             let single = k == 0 || (n % 2 == 0 && k == n / 2);
             c.norm() * if single { 1.0 } else { 2.0 } / gain
         })
