@@ -20,6 +20,8 @@ enum Command {
     Faults(cli::faults::FaultsArgs),
     /// Diagnose a recording: fault family, confidence, levels, severity.
     Diagnose(cli::diagnose::DiagnoseArgs),
+    /// Run the bearing defect model; report the expected lines, plot, CSV.
+    Simulate(cli::simulate::SimulateArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -30,6 +32,7 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().command {
         Command::Faults(args) => cli::faults::run(&args),
         Command::Diagnose(args) => cli::diagnose::run(&args),
+        Command::Simulate(args) => cli::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
