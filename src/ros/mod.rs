@@ -13,8 +13,11 @@
 pub mod args;
 pub mod diagnostics;
 pub mod messages;
+pub mod monitor_node;
 pub mod msg_definition;
 pub mod node;
 pub mod params_file;
 pub mod qos;
 pub mod reports;
+pub mod sim_node;
+pub mod watch;

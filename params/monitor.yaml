@@ -1,0 +1,23 @@
+# Parameters of the bearing_monitor node (ROS 2 parameter file; any node name matches `/**`).
+#   bearing_monitor --ros-args --params-file params/monitor.yaml [-p name:=value ...]
+# Every value is validated at start-up (a bad one: clear error, exit 1) and on each set
+# over the parameter services (a bad one is refused with the reason).
+/**:
+  ros__parameters:
+    bearing: "SKF-6205"             # catalog id of the monitored bearing (params/bearings.yaml)
+    window_s: 1.0                   # analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
+    hop_s: 0.5                      # time between analyses [s], 0 < x <= 60
+    reliable: false                 # inputs: false = sensor-data QoS (REP-2003), true = reliable depth 10; start-up only
+    vibration_input: "vibration_batch"  # vibration_batch (topic `vibration`) | imu (sensor_msgs/Imu on `imu`); start-up only
+    imu_axis: "z"                   # x | y | z: linear_acceleration axis read from Imu
+    imu_batch_size: 256             # Imu samples per batch (rate estimated from the stamps), 16..65536
+    speed_input: "shaft_speed"      # shaft_speed (ShaftSpeed) | float64 (std_msgs/Float64 with speed_unit); start-up only
+    speed_unit: "rpm"               # unit of a Float64 speed: rpm | rad/s | Hz
+    load_n: 50.0                    # radial load for the model prediction [N], 0 < x <= 1e6
+    use_model: true                 # predict the defect curve with the model (worker thread); false = kinematics only
+    model_speed_bin_rpm: 30.0       # speed bin of the prediction cache [r/min], 0 < x <= 1e4
+    model_load_bin_n: 25.0          # load bin of the prediction cache [N], 0 < x <= 1e6
+    diagnostics_rate_hz: 1.0        # /diagnostics rate [Hz], 0 < x <= 100
+    stale_timeout_s: 2.0            # no vibration or speed for this long: STALE [s], 0 < x <= 3600
+    spectrum_max_bins: 4096         # most bins per DiagnosticSpectrum (peak-hold decimation), 64..32768
+    publish_spectrum: true          # publish `spectrum` (raw and envelope)

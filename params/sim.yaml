@@ -1,0 +1,20 @@
+# Parameters of the bearing_sim node (ROS 2 parameter file; any node name matches `/**`).
+#   bearing_sim --ros-args --params-file params/sim.yaml [-p name:=value ...]
+# Parameters marked "start-up only" are refused when set on a running node.
+/**:
+  ros__parameters:
+    bearing: "SKF-6205"          # catalog id (params/bearings.yaml); start-up only
+    rpm: 1797.0                  # shaft speed [r/min], 0..20000; first level of the profile
+    rpm_end: 900.0               # end of the ramp / second step level [r/min], 0..20000
+    profile: "constant"          # speed profile: constant | ramp (rpm -> rpm_end over profile_period_s) | steps (alternate every profile_period_s)
+    profile_period_s: 10.0       # ramp duration or step length [s], 0.01..1e6
+    load_n: 50.0                 # radial load [N], 1e-3..1e6
+    defect_um: 5.0               # inner-race defect amplitude Ra at t = 0 [um], 0..500; 0 = healthy
+    defect_growth_um_per_s: 0.0  # defect growth [um/s], 0..100; 0 = fixed size
+    sample_rate: 25600.0         # output sample rate [Hz], 1000..200000; start-up only
+    batch_size: 2560             # samples per VibrationBatch, 64..16384 (2560 = 0.1 s, 10 KB)
+    seed: 1                      # sensor-noise seed, >= 0; start-up only
+    noise_rms_m_s2: 2.0          # white sensor noise RMS [m/s^2], 0..1e4; start-up only
+    housing: true                # housing pedestal + 4 kHz resonance (sensor signal); start-up only
+    frame_id: "de_accel"         # header.frame_id of the vibration batches (the sensor)
+    speed_rate_hz: 10.0          # ShaftSpeed publishing rate [Hz], 0.1..1000

@@ -1,0 +1,163 @@
+//! Model predictions for the diagnosis, cached per speed and load bin and computed on a
+//! worker thread, so that a speed change never stalls the subscriptions: until a bin is
+//! ready the diagnosis runs with the kinematic expectation only (no defect curve).
+
+use std::collections::{HashMap, HashSet};
+use std::sync::mpsc::{channel, Sender};
+use std::sync::{Arc, Mutex};
+
+use crate::bearing::Bearing;
+use crate::diagnosis::{DefectCurve, Expectation, FaultFamily};
+use crate::model::{defect_amplitude_curve_with, HousingParams, ModelConfig, ModelKind};
+use crate::monitor::OperatingBin;
+
+/// Defect sizes of the predicted 1xBPFI amplitude curve [m].
+const CURVE_DEFECTS_M: [f64; 4] = [1e-6, 2e-6, 5e-6, 10e-6];
+
+/// Simulated seconds per curve point (reduced model + housing: a few ms of CPU each).
+const CURVE_DURATION_S: f64 = 0.5;
+
+/// The model configuration used for predictions at `rpm` and `load_n`: the reduced model
+/// with the housing, as the simulator runs by default.
+pub fn prediction_config(rpm: f64, load_n: f64, sample_rate_hz: f64) -> ModelConfig {
+    let mut c = ModelConfig::at(rpm, load_n);
+    c.model = ModelKind::Reduced;
+    c.housing = Some(HousingParams::default());
+    c.output.duration_s = CURVE_DURATION_S;
+    c.output.sample_rate_hz = sample_rate_hz;
+    c
+}
+
+/// The inner-race expectation at one operating point (blocking: call off the receive path).
+pub fn predict(
+    bearing: &Bearing,
+    rpm: f64,
+    load_n: f64,
+    sample_rate_hz: f64,
+) -> Result<Expectation, String> {
+    let config = prediction_config(rpm, load_n, sample_rate_hz);
+    let points = defect_amplitude_curve_with(bearing, &config, &CURVE_DEFECTS_M)
+        .map_err(|e| e.to_string())?;
+    let curve = DefectCurve::new(&points).map_err(|e| format!("{e:?}"))?;
+    Ok(Expectation {
+        family: FaultFamily::InnerRace,
+        defect_curve: curve,
+    })
+}
+
+struct Request {
+    bin: OperatingBin,
+    bearing: Bearing,
+    rpm: f64,
+    load_n: f64,
+    sample_rate_hz: f64,
+}
+
+#[derive(Default)]
+struct CacheState {
+    ready: HashMap<(String, OperatingBin), Expectation>,
+    pending: HashSet<(String, OperatingBin)>,
+    failed: HashSet<(String, OperatingBin)>,
+}
+
+/// The cache and its worker thread.
+#[derive(Clone)]
+pub struct ExpectationCache {
+    state: Arc<Mutex<CacheState>>,
+    requests: Sender<Request>,
+}
+
+impl ExpectationCache {
+    /// Starts the worker thread.
+    pub fn start() -> ExpectationCache {
+        let state = Arc::new(Mutex::new(CacheState::default()));
+        let (requests, rx) = channel::<Request>();
+        let worker_state = Arc::clone(&state);
+        std::thread::Builder::new()
+            .name("model-predictions".into())
+            .spawn(move || {
+                for r in rx {
+                    let key = (r.bearing.id.clone(), r.bin);
+                    let result = predict(&r.bearing, r.rpm, r.load_n, r.sample_rate_hz);
+                    if let Ok(mut s) = worker_state.lock() {
+                        s.pending.remove(&key);
+                        match result {
+                            Ok(e) => {
+                                s.ready.insert(key, e);
+                            }
+                            Err(e) => {
+                                eprintln!("warning: no model prediction at {} r/min: {e}", r.rpm);
+                                s.failed.insert(key);
+                            }
+                        }
+                    }
+                }
+            })
+            .ok();
+        ExpectationCache { state, requests }
+    }
+
+    /// The expectation for this bin if ready; otherwise queues its computation (once)
+    /// and returns `None` (the caller then uses the kinematic expectation).
+    pub fn get_or_request(
+        &self,
+        bearing: &Bearing,
+        rpm: f64,
+        load_n: f64,
+        sample_rate_hz: f64,
+        (rpm_step, load_step): (f64, f64),
+    ) -> Option<Expectation> {
+        let bin = OperatingBin::of(rpm, load_n, rpm_step, load_step);
+        let key = (bearing.id.clone(), bin);
+        let mut s = self.state.lock().ok()?;
+        if let Some(e) = s.ready.get(&key) {
+            return Some(e.clone());
+        }
+        if bin.speed > 0 && !s.pending.contains(&key) && !s.failed.contains(&key) {
+            let (rpm, load_n) = bin.centre(rpm_step, load_step);
+            s.pending.insert(key);
+            let _ = self.requests.send(Request {
+                bin,
+                bearing: bearing.clone(),
+                rpm,
+                load_n,
+                sample_rate_hz,
+            });
+        }
+        None
+    }
+
+    /// Number of bins ready.
+    pub fn ready_bins(&self) -> usize {
+        self.state.lock().map(|s| s.ready.len()).unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bearing::Catalog;
+
+    #[test]
+    fn prediction_grows_with_the_defect_and_is_cached_off_thread() {
+        let bearing = Catalog::builtin().get("SKF-6205").unwrap();
+        let cache = ExpectationCache::start();
+        let args = (bearing, 1797.0, 50.0, 12_800.0, (30.0, 25.0));
+        assert!(cache
+            .get_or_request(args.0, args.1, args.2, args.3, args.4)
+            .is_none());
+        let start = std::time::Instant::now();
+        let e = loop {
+            if let Some(e) = cache.get_or_request(args.0, args.1, args.2, args.3, args.4) {
+                break e;
+            }
+            assert!(start.elapsed().as_secs() < 120, "no prediction after 120 s");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        assert_eq!(e.family, FaultFamily::InnerRace);
+        let small = e.defect_curve.defect_for_amplitude(1e-3).unwrap();
+        let large = e.defect_curve.defect_for_amplitude(1.0).unwrap();
+        assert!(large > small);
+        assert_eq!(cache.ready_bins(), 1);
+    }
+}

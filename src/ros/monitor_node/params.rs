@@ -1,0 +1,199 @@
+//! The monitor node's parameters: declaration (name, default), validation (a refused
+//! value comes back with the reason) and the settings the node reads.
+
+use ros2_client::ParameterValue;
+
+use crate::bearing::Catalog;
+use crate::monitor::{ImuAxis, SpeedUnit};
+
+/// Vibration input types.
+pub const VIBRATION_INPUTS: [&str; 2] = ["vibration_batch", "imu"];
+/// Speed input types.
+pub const SPEED_INPUTS: [&str; 2] = ["shaft_speed", "float64"];
+
+/// Every parameter of the monitor with its default (documented in params/monitor.yaml).
+pub fn declared() -> Vec<(&'static str, ParameterValue)> {
+    use ParameterValue::{Boolean, Double, Integer, String as Str};
+    vec![
+        ("bearing", Str("SKF-6205".into())),
+        ("window_s", Double(1.0)),
+        ("hop_s", Double(0.5)),
+        ("reliable", Boolean(false)),
+        ("vibration_input", Str("vibration_batch".into())),
+        ("imu_axis", Str("z".into())),
+        ("imu_batch_size", Integer(256)),
+        ("speed_input", Str("shaft_speed".into())),
+        ("speed_unit", Str("rpm".into())),
+        ("load_n", Double(50.0)),
+        ("use_model", Boolean(true)),
+        ("model_speed_bin_rpm", Double(30.0)),
+        ("model_load_bin_n", Double(25.0)),
+        ("diagnostics_rate_hz", Double(1.0)),
+        ("stale_timeout_s", Double(2.0)),
+        ("spectrum_max_bins", Integer(4096)),
+        ("publish_spectrum", Boolean(true)),
+    ]
+}
+
+fn positive(name: &str, v: f64, max: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 && v <= max {
+        Ok(())
+    } else {
+        Err(format!("{name} must be > 0 and <= {max}, got {v}"))
+    }
+}
+
+/// Refuses values the monitor cannot work with; the reason goes back to the caller.
+pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
+    use ParameterValue::{Double, Integer, String as Str};
+    match (name, value) {
+        ("bearing", Str(id)) => Catalog::builtin()
+            .get(id)
+            .map(|_| ())
+            .map_err(|e| format!("bearing: {e}")),
+        ("window_s", Double(v)) => positive(name, *v, 60.0),
+        ("hop_s", Double(v)) => positive(name, *v, 60.0),
+        ("load_n", Double(v)) => positive(name, *v, 1e6),
+        ("model_speed_bin_rpm", Double(v)) => positive(name, *v, 1e4),
+        ("model_load_bin_n", Double(v)) => positive(name, *v, 1e6),
+        ("diagnostics_rate_hz", Double(v)) => positive(name, *v, 100.0),
+        ("stale_timeout_s", Double(v)) => positive(name, *v, 3600.0),
+        ("spectrum_max_bins", Integer(n)) if !(64..=32_768).contains(n) => {
+            Err(format!("spectrum_max_bins must be 64..=32768, got {n}"))
+        }
+        ("imu_batch_size", Integer(n)) if !(16..=65_536).contains(n) => {
+            Err(format!("imu_batch_size must be 16..=65536, got {n}"))
+        }
+        ("vibration_input", Str(s)) if !VIBRATION_INPUTS.contains(&s.as_str()) => Err(format!(
+            "vibration_input must be one of {VIBRATION_INPUTS:?}, got {s:?}"
+        )),
+        ("speed_input", Str(s)) if !SPEED_INPUTS.contains(&s.as_str()) => Err(format!(
+            "speed_input must be one of {SPEED_INPUTS:?}, got {s:?}"
+        )),
+        ("imu_axis", Str(s)) => ImuAxis::parse(s).map(|_| ()).map_err(|e| e.to_string()),
+        ("speed_unit", Str(s)) => SpeedUnit::parse(s).map(|_| ()).map_err(|e| e.to_string()),
+        _ => Ok(()),
+    }
+}
+
+/// The monitor's settings as the node reads them (start values, then every accepted set).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonitorSettings {
+    /// Catalog id of the monitored bearing.
+    pub bearing: String,
+    /// Analysis window [s].
+    pub window_s: f64,
+    /// Time between analyses [s].
+    pub hop_s: f64,
+    /// Reliable instead of sensor-data QoS on the inputs (start-up only).
+    pub reliable: bool,
+    /// `vibration_batch` or `imu` (start-up only).
+    pub vibration_input: String,
+    /// IMU axis read.
+    pub imu_axis: ImuAxis,
+    /// IMU samples per assembled batch.
+    pub imu_batch_size: usize,
+    /// `shaft_speed` or `float64` (start-up only).
+    pub speed_input: String,
+    /// Unit of a float64 speed.
+    pub speed_unit: SpeedUnit,
+    /// Radial load for the model prediction [N].
+    pub load_n: f64,
+    /// Compute model predictions (else kinematic expectation only).
+    pub use_model: bool,
+    /// Speed bin of the model cache [r/min].
+    pub model_speed_bin_rpm: f64,
+    /// Load bin of the model cache [N].
+    pub model_load_bin_n: f64,
+    /// /diagnostics publishing rate [Hz].
+    pub diagnostics_rate_hz: f64,
+    /// No input for this long: STALE [s].
+    pub stale_timeout_s: f64,
+    /// Most bins per DiagnosticSpectrum.
+    pub spectrum_max_bins: usize,
+    /// Publish `spectrum`.
+    pub publish_spectrum: bool,
+}
+
+impl Default for MonitorSettings {
+    fn default() -> Self {
+        let mut s = MonitorSettings {
+            bearing: String::new(),
+            window_s: 1.0,
+            hop_s: 0.5,
+            reliable: false,
+            vibration_input: String::new(),
+            imu_axis: ImuAxis::Z,
+            imu_batch_size: 256,
+            speed_input: String::new(),
+            speed_unit: SpeedUnit::Rpm,
+            load_n: 50.0,
+            use_model: true,
+            model_speed_bin_rpm: 30.0,
+            model_load_bin_n: 25.0,
+            diagnostics_rate_hz: 1.0,
+            stale_timeout_s: 2.0,
+            spectrum_max_bins: 4096,
+            publish_spectrum: true,
+        };
+        for (name, value) in declared() {
+            s.apply(name, &value);
+        }
+        s
+    }
+}
+
+impl MonitorSettings {
+    /// Applies an accepted value (unknown names and types are ignored).
+    pub fn apply(&mut self, name: &str, value: &ParameterValue) {
+        use ParameterValue::{Boolean, Double, Integer, String as Str};
+        match (name, value) {
+            ("bearing", Str(s)) => self.bearing.clone_from(s),
+            ("window_s", Double(v)) => self.window_s = *v,
+            ("hop_s", Double(v)) => self.hop_s = *v,
+            ("reliable", Boolean(b)) => self.reliable = *b,
+            ("vibration_input", Str(s)) => self.vibration_input.clone_from(s),
+            ("imu_axis", Str(s)) => {
+                if let Ok(a) = ImuAxis::parse(s) {
+                    self.imu_axis = a;
+                }
+            }
+            ("imu_batch_size", Integer(n)) => self.imu_batch_size = (*n).max(16) as usize,
+            ("speed_input", Str(s)) => self.speed_input.clone_from(s),
+            ("speed_unit", Str(s)) => {
+                if let Ok(u) = SpeedUnit::parse(s) {
+                    self.speed_unit = u;
+                }
+            }
+            ("load_n", Double(v)) => self.load_n = *v,
+            ("use_model", Boolean(b)) => self.use_model = *b,
+            ("model_speed_bin_rpm", Double(v)) => self.model_speed_bin_rpm = *v,
+            ("model_load_bin_n", Double(v)) => self.model_load_bin_n = *v,
+            ("diagnostics_rate_hz", Double(v)) => self.diagnostics_rate_hz = *v,
+            ("stale_timeout_s", Double(v)) => self.stale_timeout_s = *v,
+            ("spectrum_max_bins", Integer(n)) => self.spectrum_max_bins = (*n).max(64) as usize,
+            ("publish_spectrum", Boolean(b)) => self.publish_spectrum = *b,
+            _ => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_pass_and_bad_values_are_refused_with_a_reason() {
+        for (name, value) in declared() {
+            assert_eq!(validate(name, &value), Ok(()), "{name}");
+        }
+        let e = validate("hop_s", &ParameterValue::Double(0.0)).unwrap_err();
+        assert!(e.contains("hop_s"), "{e}");
+        assert!(validate("bearing", &ParameterValue::String("NOPE-1".into())).is_err());
+        assert!(validate("speed_unit", &ParameterValue::String("deg".into())).is_err());
+        let mut s = MonitorSettings::default();
+        assert_eq!(s.bearing, "SKF-6205");
+        s.apply("speed_unit", &ParameterValue::String("Hz".into()));
+        assert_eq!(s.speed_unit, SpeedUnit::Hz);
+    }
+}

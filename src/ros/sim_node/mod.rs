@@ -1,0 +1,168 @@
+//! The `bearing_sim` node: runs `model::Simulation` (reduced model + housing resonance +
+//! sensor noise by default) block by block and publishes `vibration` (VibrationBatch,
+//! sensor-data QoS) and `shaft_speed` (ShaftSpeed) paced in real time: a batch leaves
+//! when the wall clock reaches the time of its last sample, never in bursts.
+
+pub mod params;
+pub mod profile;
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+use ros2_client::ParameterValue;
+
+use crate::bearing::Catalog;
+use crate::model::{DefectSpec, HousingParams, ModelConfig, ModelKind, Simulation};
+use crate::ros::args::RosArgs;
+use crate::ros::messages::builtin_interfaces::Time;
+use crate::ros::messages::std_msgs::Header;
+use crate::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
+use crate::ros::node::NodeSetup;
+use crate::ros::qos;
+
+use params::{declared, validate, SimSettings, START_ONLY};
+use profile::defect_um_at;
+
+/// The model configuration the simulator starts with.
+pub fn model_config(s: &SimSettings) -> ModelConfig {
+    let mut c = ModelConfig::at(s.rpm, s.load_n);
+    c.model = ModelKind::Reduced;
+    c.housing = s.housing.then(HousingParams::default);
+    c.output.sample_rate_hz = s.sample_rate;
+    c.sensor_noise.rms_m_s2 = s.noise_rms_m_s2;
+    c.sensor_noise.seed = s.seed;
+    c.defect = (s.defect_um > 0.0).then(|| DefectSpec::with_amplitude(s.defect_um * 1e-6));
+    c
+}
+
+/// Runs the simulator for `duration_s` (0: until stopped).
+pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()> {
+    let declared = declared();
+    let setup = NodeSetup::resolve("bearing_sim", ros, domain_id, &declared, &validate)?;
+    for name in &setup.ignored_overrides {
+        eprintln!("warning: parameter override `{name}` ignored: not declared by bearing_sim");
+    }
+    let mut start = SimSettings::default();
+    for (n, v) in &setup.parameters {
+        start.apply(n, v);
+    }
+    let bearing = Catalog::builtin().get(&start.bearing)?.clone();
+    let mut sim =
+        Simulation::new(&bearing, &model_config(&start)).context("model configuration")?;
+    let settings = Arc::new(Mutex::new(start.clone()));
+    let start_values = setup.parameters.clone();
+    let validator = Box::new(move |name: &str, value: &ParameterValue| {
+        validate(name, value)?;
+        match start_values.get(name) {
+            Some(v) if START_ONLY.contains(&name) && v != value => Err(format!(
+                "{name} is fixed at start-up (restart the node to change it)"
+            )),
+            _ => Ok(()),
+        }
+    });
+    let on_set = {
+        let settings = Arc::clone(&settings);
+        Box::new(move |name: &str, value: &ParameterValue| {
+            if let Ok(mut s) = settings.lock() {
+                s.apply(name, value);
+            }
+            Ok(())
+        })
+    };
+    let (_context, mut node) = setup.create_node(validator, on_set)?;
+    let vib_topic = node.create_topic(
+        &setup.topic_name(ros, "vibration")?,
+        VibrationBatch::type_name(),
+        &qos::sensor_data(),
+    )?;
+    let vibration = node.create_publisher::<VibrationBatch>(&vib_topic, None)?;
+    let speed_topic = node.create_topic(
+        &setup.topic_name(ros, "shaft_speed")?,
+        ShaftSpeed::type_name(),
+        &qos::sensor_data(),
+    )?;
+    let speed = node.create_publisher::<ShaftSpeed>(&speed_topic, None)?;
+    let executor = smol::LocalExecutor::new();
+    executor.spawn(node.spinner()?.spin()).detach();
+    println!(
+        "ready node={} domain={}",
+        node.fully_qualified_name(),
+        node.domain_id()
+    );
+
+    let fs = start.sample_rate;
+    let publish = async {
+        // Stamps: ROS time at start + simulated time, so batches are contiguous.
+        let t0_ns = Time::from(node.time_now()).to_nanos();
+        let wall0 = Instant::now();
+        let (mut t_sim, mut gen_s, mut batches) = (0.0_f64, 0.0_f64, 0_u64);
+        let (mut rpm_now, mut defect_now) = (start.rpm, start.defect_um);
+        let mut next_speed_s = 0.0;
+        let mut next_report_s = 5.0;
+        loop {
+            let s = settings
+                .lock()
+                .map(|s| s.clone())
+                .map_err(|_| anyhow::anyhow!("settings lock poisoned"))?;
+            let rpm = s
+                .profile
+                .rpm_at(t_sim, s.rpm, s.rpm_end, s.profile_period_s);
+            if rpm != rpm_now {
+                sim.set_speed_rpm(rpm)?;
+                rpm_now = rpm;
+            }
+            sim.set_radial_load_n(s.load_n).ok();
+            let defect = defect_um_at(t_sim, s.defect_um, s.defect_growth_um_per_s);
+            if (defect - defect_now).abs() > 0.01 * defect_now.max(1e-3) {
+                let spec = (defect > 0.0).then(|| DefectSpec::with_amplitude(defect * 1e-6));
+                sim.set_defect(spec.as_ref())?;
+                defect_now = defect;
+            }
+            let n = s.batch_size;
+            let t_gen = Instant::now();
+            let signals = sim.advance(n)?;
+            gen_s += t_gen.elapsed().as_secs_f64();
+            let stamp = Time::from_nanos(t0_ns + (t_sim * 1e9) as i64);
+            let batch = VibrationBatch {
+                header: Header::new(stamp, &s.frame_id),
+                sample_rate: fs,
+                unit: "m/s^2".into(),
+                samples: signals.measured().iter().map(|&x| x as f32).collect(),
+            };
+            t_sim += n as f64 / fs;
+            // pace: leave when the wall clock reaches the batch's last sample
+            let due = wall0 + Duration::from_secs_f64(t_sim);
+            if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                smol::Timer::after(wait).await;
+            }
+            if let Err(e) = vibration.publish(batch) {
+                eprintln!("warning: VibrationBatch not sent: {e:?}");
+            }
+            batches += 1;
+            if t_sim >= next_speed_s {
+                next_speed_s = t_sim + 1.0 / s.speed_rate_hz;
+                let msg = ShaftSpeed {
+                    header: Header::new(Time::from_nanos(t0_ns + (t_sim * 1e9) as i64), "shaft"),
+                    rpm: rpm_now,
+                };
+                if let Err(e) = speed.publish(msg) {
+                    eprintln!("warning: ShaftSpeed not sent: {e:?}");
+                }
+            }
+            if t_sim >= next_report_s || (duration_s > 0.0 && t_sim >= duration_s) {
+                next_report_s += 5.0;
+                println!(
+                    "sim t={t_sim:.1}s rpm={rpm_now:.1} defect_um={defect_now:.2} batches={batches} \
+                     generation={:.1}x_real_time lag_ms={:.1}",
+                    t_sim / gen_s.max(1e-9),
+                    (wall0.elapsed().as_secs_f64() - t_sim).max(0.0) * 1e3
+                );
+            }
+            if duration_s > 0.0 && t_sim >= duration_s {
+                return anyhow::Ok(());
+            }
+        }
+    };
+    smol::block_on(executor.run(publish))
+}

@@ -1,0 +1,160 @@
+//! The simulator node's parameters (documented in params/sim.yaml).
+
+use ros2_client::ParameterValue;
+
+use super::profile::SpeedProfile;
+use crate::bearing::Catalog;
+
+/// Every parameter with its default.
+pub fn declared() -> Vec<(&'static str, ParameterValue)> {
+    use ParameterValue::{Boolean, Double, Integer, String as Str};
+    vec![
+        ("bearing", Str("SKF-6205".into())),
+        ("rpm", Double(1797.0)),
+        ("rpm_end", Double(900.0)),
+        ("profile", Str("constant".into())),
+        ("profile_period_s", Double(10.0)),
+        ("load_n", Double(50.0)),
+        ("defect_um", Double(0.0)),
+        ("defect_growth_um_per_s", Double(0.0)),
+        ("sample_rate", Double(25_600.0)),
+        ("batch_size", Integer(2560)),
+        ("seed", Integer(1)),
+        ("noise_rms_m_s2", Double(2.0)),
+        ("housing", Boolean(true)),
+        ("frame_id", Str("de_accel".into())),
+        ("speed_rate_hz", Double(10.0)),
+    ]
+}
+
+fn range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(format!("{name} must be in {lo}..={hi}, got {v}"))
+    }
+}
+
+/// Refuses values the simulator cannot run with (with the reason).
+pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
+    use ParameterValue::{Double, Integer, String as Str};
+    match (name, value) {
+        ("bearing", Str(id)) => Catalog::builtin()
+            .get(id)
+            .map(|_| ())
+            .map_err(|e| format!("bearing: {e}")),
+        ("rpm" | "rpm_end", Double(v)) => range(name, *v, 0.0, 20_000.0),
+        ("profile", Str(s)) => SpeedProfile::parse(s).map(|_| ()),
+        ("profile_period_s", Double(v)) => range(name, *v, 0.01, 1e6),
+        ("load_n", Double(v)) => range(name, *v, 1e-3, 1e6),
+        ("defect_um", Double(v)) => range(name, *v, 0.0, 500.0),
+        ("defect_growth_um_per_s", Double(v)) => range(name, *v, 0.0, 100.0),
+        ("sample_rate", Double(v)) => range(name, *v, 1000.0, 200_000.0),
+        ("batch_size", Integer(n)) if !(64..=16_384).contains(n) => {
+            Err(format!("batch_size must be 64..=16384 samples, got {n}"))
+        }
+        ("seed", Integer(n)) if *n < 0 => Err(format!("seed must be >= 0, got {n}")),
+        ("noise_rms_m_s2", Double(v)) => range(name, *v, 0.0, 1e4),
+        ("speed_rate_hz", Double(v)) => range(name, *v, 0.1, 1000.0),
+        _ => Ok(()),
+    }
+}
+
+/// The simulator's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimSettings {
+    /// Catalog id (start-up only).
+    pub bearing: String,
+    /// Speed [r/min] (start of ramp, first level of steps).
+    pub rpm: f64,
+    /// End of ramp / second level of steps [r/min].
+    pub rpm_end: f64,
+    /// Speed profile.
+    pub profile: SpeedProfile,
+    /// Ramp duration / step length [s].
+    pub profile_period_s: f64,
+    /// Radial load [N].
+    pub load_n: f64,
+    /// Inner-race defect amplitude at t = 0 [um]; 0 healthy.
+    pub defect_um: f64,
+    /// Defect growth [um/s].
+    pub defect_growth_um_per_s: f64,
+    /// Sample rate [Hz] (start-up only).
+    pub sample_rate: f64,
+    /// Samples per VibrationBatch.
+    pub batch_size: usize,
+    /// Noise seed (start-up only).
+    pub seed: u64,
+    /// Sensor noise RMS [m/s^2] (start-up only).
+    pub noise_rms_m_s2: f64,
+    /// Housing + resonance (start-up only).
+    pub housing: bool,
+    /// header.frame_id of the batches.
+    pub frame_id: String,
+    /// ShaftSpeed rate [Hz].
+    pub speed_rate_hz: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        let mut s = SimSettings {
+            bearing: String::new(),
+            rpm: 0.0,
+            rpm_end: 0.0,
+            profile: SpeedProfile::Constant,
+            profile_period_s: 1.0,
+            load_n: 1.0,
+            defect_um: 0.0,
+            defect_growth_um_per_s: 0.0,
+            sample_rate: 1.0,
+            batch_size: 64,
+            seed: 0,
+            noise_rms_m_s2: 0.0,
+            housing: true,
+            frame_id: String::new(),
+            speed_rate_hz: 1.0,
+        };
+        for (n, v) in declared() {
+            s.apply(n, &v);
+        }
+        s
+    }
+}
+
+impl SimSettings {
+    /// Applies an accepted value.
+    pub fn apply(&mut self, name: &str, value: &ParameterValue) {
+        use ParameterValue::{Boolean, Double, Integer, String as Str};
+        match (name, value) {
+            ("bearing", Str(s)) => self.bearing.clone_from(s),
+            ("rpm", Double(v)) => self.rpm = *v,
+            ("rpm_end", Double(v)) => self.rpm_end = *v,
+            ("profile", Str(s)) => {
+                if let Ok(p) = SpeedProfile::parse(s) {
+                    self.profile = p;
+                }
+            }
+            ("profile_period_s", Double(v)) => self.profile_period_s = *v,
+            ("load_n", Double(v)) => self.load_n = *v,
+            ("defect_um", Double(v)) => self.defect_um = *v,
+            ("defect_growth_um_per_s", Double(v)) => self.defect_growth_um_per_s = *v,
+            ("sample_rate", Double(v)) => self.sample_rate = *v,
+            ("batch_size", Integer(n)) => self.batch_size = (*n).max(64) as usize,
+            ("seed", Integer(n)) => self.seed = (*n).max(0) as u64,
+            ("noise_rms_m_s2", Double(v)) => self.noise_rms_m_s2 = *v,
+            ("housing", Boolean(b)) => self.housing = *b,
+            ("frame_id", Str(s)) => self.frame_id.clone_from(s),
+            ("speed_rate_hz", Double(v)) => self.speed_rate_hz = *v,
+            _ => {}
+        }
+    }
+}
+
+/// Parameters fixed at start-up: a set to another value is refused.
+pub const START_ONLY: [&str; 5] = [
+    "bearing",
+    "sample_rate",
+    "seed",
+    "noise_rms_m_s2",
+    "housing",
+];

@@ -1,0 +1,124 @@
+//! `bearing_watch`: a live view of what a monitor publishes. Subscribes to
+//! `fault_severity` and `/diagnostics`, prints one compact line per update and a summary
+//! after `duration_s`.
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+use futures::StreamExt as _;
+
+use crate::ros::args::RosArgs;
+use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use crate::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
+use crate::ros::messages::{FaultSeverity, RosMessage};
+use crate::ros::node::NodeSetup;
+use crate::ros::qos;
+
+/// Name of a DiagnosticStatus level.
+pub fn level_name(level: u8) -> &'static str {
+    match level {
+        DiagnosticStatus::OK => "OK",
+        DiagnosticStatus::WARN => "WARN",
+        DiagnosticStatus::ERROR => "ERROR",
+        DiagnosticStatus::STALE => "STALE",
+        _ => "?",
+    }
+}
+
+#[derive(Default)]
+struct Summary {
+    reports: u64,
+    faults: BTreeMap<String, u64>,
+    levels: BTreeMap<&'static str, u64>,
+    first_fault_s: BTreeMap<String, f64>,
+    last: Option<String>,
+}
+
+/// Watches for `duration_s` seconds, then prints the summary.
+pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()> {
+    let setup = NodeSetup::resolve("bearing_watch", ros, domain_id, &[], &|_, _| Ok(()))?;
+    let (_context, mut node) =
+        setup.create_node(Box::new(|_, _| Ok(())), Box::new(|_, _| Ok(())))?;
+    let sev_topic = node.create_topic(
+        &setup.topic_name(ros, "fault_severity")?,
+        FaultSeverity::type_name(),
+        &qos::reliable(qos::DEFAULT_DEPTH),
+    )?;
+    let sev = node.create_subscription::<FaultSeverity>(&sev_topic, None)?;
+    let diag_topic = node.create_topic(
+        &setup.topic_name(ros, DIAGNOSTICS_TOPIC)?,
+        DiagnosticArray::type_name(),
+        &qos::diagnostics(),
+    )?;
+    let diag = node.create_subscription::<DiagnosticArray>(&diag_topic, None)?;
+    let executor = smol::LocalExecutor::new();
+    executor.spawn(node.spinner()?.spin()).detach();
+    let started = Instant::now();
+    let summary = Rc::new(RefCell::new(Summary::default()));
+    {
+        let summary = Rc::clone(&summary);
+        executor
+            .spawn(sev.async_stream().for_each(move |r| {
+                if let Ok((m, _)) = r {
+                    let t = started.elapsed().as_secs_f64();
+                    println!(
+                        "[{t:6.1}s] severity {} fault={} confidence={:.2} severity={:.2} level={} rpm={:.1} bpfi_hz={:.2} iso={} v_rms_mm_s={:.2}",
+                        m.header.frame_id, m.fault, m.confidence, m.severity_index, level_name(m.level),
+                        m.shaft_rpm, m.bpfi_hz, m.iso_zone, m.velocity_rms_mm_s
+                    );
+                    let mut s = summary.borrow_mut();
+                    s.reports += 1;
+                    *s.faults.entry(m.fault.clone()).or_default() += 1;
+                    s.first_fault_s.entry(m.fault.clone()).or_insert(t);
+                    s.last = Some(format!("fault={} level={} rpm={:.1}", m.fault, level_name(m.level), m.shaft_rpm));
+                }
+                futures::future::ready(())
+            }))
+            .detach();
+    }
+    {
+        let summary = Rc::clone(&summary);
+        executor
+            .spawn(diag.async_stream().for_each(move |r| {
+                if let Ok((m, _)) = r {
+                    let t = started.elapsed().as_secs_f64();
+                    for st in m.status.iter().filter(|s| s.name.contains("bearing_monitor") || s.value("expected_bpfi_hz").is_some()) {
+                        println!(
+                            "[{t:6.1}s] diagnostics \"{}\" hw={} level={} fault={} shaft_rpm={} expected_bpfi_hz={} msg=\"{}\"",
+                            st.name, st.hardware_id, level_name(st.level),
+                            st.value("fault").unwrap_or("-"), st.value("shaft_rpm").unwrap_or("-"),
+                            st.value("expected_bpfi_hz").unwrap_or("-"), st.message
+                        );
+                        if let Some(p99) = st.value("hop_latency_p99_ms") {
+                            println!("[{t:6.1}s] latency hop_latency_p99_ms={p99} hops={}", st.value("hops").unwrap_or("-"));
+                        }
+                        *summary.borrow_mut().levels.entry(level_name(st.level)).or_default() += 1;
+                    }
+                }
+                futures::future::ready(())
+            }))
+            .detach();
+    }
+    smol::block_on(executor.run(smol::Timer::after(Duration::from_secs_f64(
+        duration_s.max(0.1),
+    ))));
+    let s = summary.borrow();
+    println!(
+        "summary: {} fault reports in {:.1} s",
+        s.reports,
+        started.elapsed().as_secs_f64()
+    );
+    for (f, n) in &s.faults {
+        println!(
+            "summary: fault {f}: {n} reports, first after {:.1} s",
+            s.first_fault_s.get(f).copied().unwrap_or(0.0)
+        );
+    }
+    for (l, n) in &s.levels {
+        println!("summary: diagnostics {l}: {n}");
+    }
+    println!("summary: last {}", s.last.as_deref().unwrap_or("none"));
+    Ok(())
+}
