@@ -26,5 +26,21 @@ else
     echo "!!          set BEARING_DATA_DIR to the folder of ../shared/data). They show as 'ignored'."
 fi
 
-echo "== cargo test"
-cargo test --lib --bins --tests -- "${ignored[@]}"
+echo "== cargo test (build)"
+cargo test --lib --bins --tests --no-run --quiet
+
+# The ROS node tests (tests/ros_nodes.rs) open DDS participants: every test binary runs
+# inside the loopback-only namespace (the rest does not mind).
+echo "== cargo test (in launch-scripts/netns-run.sh)"
+launch-scripts/netns-run.sh cargo test --lib --bins --tests -- "${ignored[@]}" --test-threads=2
+
+echo "== launch files parse and name what exists"
+python3 tests/python/check_launch_files.py
+
+echo "== demo (launch-scripts/demo.sh --debug --duration-s 12)"
+demo_out=$(launch-scripts/demo.sh --debug --duration-s 12)
+echo "$demo_out" | tail -n 8
+echo "$demo_out" | grep -q "^summary: fault inner_race" || { echo "demo: no inner_race report" >&2; exit 1; }
+
+echo "== ROS 2 interop with a real rclpy (launch-scripts/test-ros.sh)"
+launch-scripts/test-ros.sh

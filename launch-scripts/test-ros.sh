@@ -13,8 +13,8 @@ ROOT="$PWD"
 if [[ "${BEARING_IN_NETNS:-}" != "1" ]]; then
     VENV="$(launch-scripts/setup-python-env.sh | tail -n 1)"
     launch-scripts/build-interfaces.sh
-    echo "== cargo build --bin ros_probe" >&2
-    cargo build --quiet --bin ros_probe
+    echo "== cargo build --bin ros_probe --bin bearing_sim --bin bearing_monitor" >&2
+    cargo build --quiet --bin ros_probe --bin bearing_sim --bin bearing_monitor
     export BEARING_ROS_VENV="$VENV"
     exec launch-scripts/netns-run.sh "$0" "$@"
 fi
@@ -94,10 +94,29 @@ run_scenario() {
     return "$status"
 }
 
+# Scenario "nodes": the real bearing_sim + bearing_monitor against rclpy (messages,
+# /diagnostics, parameter services of both nodes).
+run_nodes() {
+    local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" sim_pid mon_pid
+    echo "== scenario nodes"
+    ROS_DOMAIN_ID=18 "$bin/bearing_monitor" --ros-args --params-file params/monitor.yaml -r __ns:=/test \
+        > "$OUT/monitor.out" 2> "$OUT/monitor.err" &
+    mon_pid=$!
+    ROS_DOMAIN_ID=18 "$bin/bearing_sim" --duration-s 120 --ros-args --params-file params/sim.yaml -r __ns:=/test \
+        > "$OUT/sim.out" 2> "$OUT/sim.err" &
+    sim_pid=$!
+    ROS_DOMAIN_ID=18 "$VENV/bin/python" tests/python/monitor_interop.py --ns /test --timeout 30 || status=$?
+    kill "$sim_pid" "$mon_pid" 2>/dev/null || true
+    wait "$sim_pid" "$mon_pid" 2>/dev/null || true
+    grep -h "^error" "$OUT/monitor.err" "$OUT/sim.err" >&2 && status=1
+    return "$status"
+}
+
 start_ns=$(date +%s%N)
 failed=0
 run_scenario rust-first || failed=$((failed + 1))
 run_scenario rclpy-first || failed=$((failed + 1))
+run_nodes || failed=$((failed + 1))
 echo "test-ros: wall time $(( ($(date +%s%N) - start_ns) / 1000000 )) ms"
-echo "test-ros: $((2 - failed)) passed, $failed failed"
+echo "test-ros: $((3 - failed)) passed, $failed failed"
 [[ "$failed" -eq 0 ]]

@@ -1,0 +1,267 @@
+//! The nodes over real DDS: bearing_sim -> bearing_monitor -> bearing_watch, each test in
+//! its own ROS_DOMAIN_ID. Must run inside launch-scripts/netns-run.sh (the nodes refuse
+//! to open a DDS participant on the real network); test-all.sh does that.
+//!
+//!     launch-scripts/netns-run.sh cargo test --test ros_nodes -- --test-threads=2
+
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+const SIM: &str = env!("CARGO_BIN_EXE_bearing_sim");
+const MONITOR: &str = env!("CARGO_BIN_EXE_bearing_monitor");
+const WATCH: &str = env!("CARGO_BIN_EXE_bearing_watch");
+
+/// Killed when dropped (a failing assertion never leaves nodes behind).
+struct Node(Child);
+
+impl Drop for Node {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn require_netns() {
+    assert_eq!(
+        std::env::var("BEARING_IN_NETNS").as_deref(),
+        Ok("1"),
+        "these tests open DDS participants: run them through launch-scripts/netns-run.sh"
+    );
+}
+
+fn spawn(exe: &str, domain: u16, args: &[&str]) -> Node {
+    let child = Command::new(exe)
+        .args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("ROS_DISTRO", "jazzy")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {exe}: {e}"));
+    Node(child)
+}
+
+/// One line of bearing_watch's output, parsed into its `key=value` fields.
+#[derive(Debug, Clone)]
+struct Line {
+    t_s: f64,
+    kind: String,
+    text: String,
+}
+
+impl Line {
+    fn field(&self, key: &str) -> Option<&str> {
+        let start = self.text.find(&format!(" {key}="))? + key.len() + 2;
+        self.text[start..].split_whitespace().next()
+    }
+    fn number(&self, key: &str) -> Option<f64> {
+        self.field(key)?.parse().ok()
+    }
+}
+
+/// Runs bearing_watch for `duration_s` and parses its lines.
+fn watch(domain: u16, duration_s: f64) -> Vec<Line> {
+    let out = Command::new(WATCH)
+        .args([
+            "--duration-s",
+            &duration_s.to_string(),
+            "--ros-args",
+            "-r",
+            "__ns:=/test",
+        ])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("ROS_DISTRO", "jazzy")
+        .stderr(Stdio::null())
+        .output()
+        .expect("bearing_watch runs");
+    assert!(
+        out.status.success(),
+        "bearing_watch failed: {:?}",
+        out.status
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| {
+            let rest = l.strip_prefix('[')?;
+            let (t, rest) = rest.split_once("s] ")?;
+            let kind = rest.split_whitespace().next()?.to_string();
+            Some(Line {
+                t_s: t.trim().parse().ok()?,
+                kind,
+                text: format!(" {rest}"),
+            })
+        })
+        .collect()
+}
+
+fn start_pair(
+    domain: u16,
+    sim_params: &[&str],
+    monitor_params: &[&str],
+    sim_duration_s: f64,
+) -> (Node, Node) {
+    let ns = ["-r", "__ns:=/test"];
+    let mut monitor_args = vec!["--ros-args", "--params-file", "params/monitor.yaml"];
+    monitor_args.extend(ns);
+    for p in monitor_params {
+        monitor_args.extend(["-p", p]);
+    }
+    let monitor = spawn(MONITOR, domain, &monitor_args);
+    let duration = sim_duration_s.to_string();
+    let mut sim_args = vec![
+        "--duration-s",
+        &duration,
+        "--ros-args",
+        "--params-file",
+        "params/sim.yaml",
+    ];
+    sim_args.extend(ns);
+    for p in sim_params {
+        sim_args.extend(["-p", p]);
+    }
+    let sim = spawn(SIM, domain, &sim_args);
+    (sim, monitor)
+}
+
+fn severities(lines: &[Line]) -> Vec<&Line> {
+    lines.iter().filter(|l| l.kind == "severity").collect()
+}
+
+fn diagnostics(lines: &[Line]) -> Vec<&Line> {
+    lines.iter().filter(|l| l.kind == "diagnostics").collect()
+}
+
+/// Seconds (from the watcher's start) within which a defect must be reported: 1 s window
+/// + discovery + slack for a loaded 2-core machine.
+const DETECT_WITHIN_S: f64 = 12.0;
+
+fn inner_race_is_reported(domain: u16, rpm: &str, window_s: &str) {
+    require_netns();
+    let (_sim, _monitor) = start_pair(
+        domain,
+        &[&format!("rpm:={rpm}"), "defect_um:=5.0"],
+        &[&format!("window_s:={window_s}")],
+        60.0,
+    );
+    let lines = watch(domain, 20.0);
+    let sev = severities(&lines);
+    assert!(sev.len() >= 5, "too few fault reports: {lines:?}");
+    let first = sev
+        .iter()
+        .find(|l| l.field("fault") == Some("inner_race"))
+        .unwrap_or_else(|| panic!("no inner_race report at {rpm} r/min: {sev:?}"));
+    assert!(
+        first.t_s < DETECT_WITHIN_S,
+        "inner race first reported after {} s",
+        first.t_s
+    );
+    let inner = sev
+        .iter()
+        .filter(|l| l.field("fault") == Some("inner_race"))
+        .count();
+    assert!(
+        2 * inner > sev.len(),
+        "inner race in only {inner} of {} reports",
+        sev.len()
+    );
+    let rpm_seen = sev.last().and_then(|l| l.number("rpm")).unwrap();
+    assert!((rpm_seen - rpm.parse::<f64>().unwrap()).abs() < 1.0);
+    let bad = diagnostics(&lines).iter().any(|l| {
+        matches!(l.field("level"), Some("WARN") | Some("ERROR"))
+            && l.field("fault") == Some("inner_race")
+    });
+    assert!(bad, "/diagnostics never went to WARN/ERROR: {lines:?}");
+}
+
+#[test]
+fn inner_race_at_900_rpm() {
+    // At 900 r/min a 1 s window does not resolve the inner-race family (checked with
+    // `bearing diagnose` on the simulated signal: 1 s -> none, 2 s -> inner_race), so the
+    // monitor runs with a 2 s window, as a user would configure a slow shaft.
+    inner_race_is_reported(61, "900.0", "2.0");
+}
+
+#[test]
+fn inner_race_at_1797_rpm() {
+    inner_race_is_reported(62, "1797.0", "1.0");
+}
+
+#[test]
+fn healthy_bearing_is_ok() {
+    require_netns();
+    let (_sim, _monitor) = start_pair(63, &["defect_um:=0.0"], &[], 60.0);
+    let lines = watch(63, 16.0);
+    let sev = severities(&lines);
+    assert!(sev.len() >= 5, "too few fault reports: {lines:?}");
+    let faulty = sev
+        .iter()
+        .filter(|l| l.field("fault") != Some("none"))
+        .count();
+    assert!(
+        faulty * 5 <= sev.len(),
+        "{faulty} of {} healthy reports name a fault",
+        sev.len()
+    );
+    let diag = diagnostics(&lines);
+    let last = diag.last().expect("no /diagnostics");
+    assert_eq!(last.field("level"), Some("OK"), "{diag:?}");
+}
+
+#[test]
+fn speed_step_moves_the_expected_bpfi() {
+    require_netns();
+    let (_sim, _monitor) = start_pair(
+        64,
+        &[
+            "rpm:=900.0",
+            "rpm_end:=1800.0",
+            "profile:=steps",
+            "profile_period_s:=8.0",
+            "defect_um:=5.0",
+        ],
+        &[],
+        60.0,
+    );
+    let lines = watch(64, 16.0);
+    let bpfi: Vec<f64> = diagnostics(&lines)
+        .iter()
+        .filter_map(|l| l.number("expected_bpfi_hz"))
+        .filter(|&b| b > 0.0)
+        .collect();
+    // SKF-6205: BPFI = 5.4152 x shaft rate
+    let (low, high) = (5.4152 * 15.0, 5.4152 * 30.0);
+    assert!(
+        bpfi.iter().any(|b| (b - low).abs() < 0.5),
+        "never at 900 r/min: {bpfi:?}"
+    );
+    assert!(
+        bpfi.iter().any(|b| (b - high).abs() < 0.5),
+        "never at 1800 r/min: {bpfi:?}"
+    );
+    let i_low = bpfi.iter().position(|b| (b - low).abs() < 0.5).unwrap();
+    let i_high = bpfi.iter().position(|b| (b - high).abs() < 0.5).unwrap();
+    assert!(
+        i_low < i_high,
+        "the step goes from 900 to 1800 r/min: {bpfi:?}"
+    );
+}
+
+#[test]
+fn stopped_simulator_turns_the_status_stale() {
+    require_netns();
+    // the simulator stops by itself after 6 s of signal
+    let (_sim, _monitor) = start_pair(65, &["defect_um:=0.0"], &[], 6.0);
+    std::thread::sleep(Duration::from_millis(500));
+    let lines = watch(65, 14.0);
+    let diag = diagnostics(&lines);
+    let running = diag.iter().position(|l| l.field("level") != Some("STALE"));
+    let stale_after = diag.iter().rposition(|l| l.field("level") == Some("STALE"));
+    assert!(running.is_some(), "never running: {diag:?}");
+    assert!(stale_after > running, "never STALE after running: {diag:?}");
+    assert_eq!(
+        diag.last().and_then(|l| l.field("level")),
+        Some("STALE"),
+        "{diag:?}"
+    );
+}
