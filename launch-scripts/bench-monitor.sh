@@ -8,6 +8,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 channels="${1:-4}" seconds="${2:-10}"
 echo "== in-process, one core (taskset -c 0), $channels channels, $seconds s"
-BENCH_CHANNELS="$channels" BENCH_SECONDS="$seconds" taskset -c 0 cargo bench --bench monitor_hops
+BENCH_CHANNELS="$channels" BENCH_SECONDS="$seconds" taskset -c 0 cargo bench --profile "${BENCH_PROFILE:-release}" --bench monitor_hops
 echo "== over DDS (release demo, 20 s)"
 launch-scripts/demo.sh --duration-s 20 | grep -E "latency|^summary|^demo" | tail -n 6

@@ -5,6 +5,9 @@
 /**:
   ros__parameters:
     bearing: "SKF-6205"             # catalog id of the monitored bearing (params/bearings.yaml)
+    # bearing_geometry: the bearing given in full, replacing the catalog geometry of `bearing`:
+    #   [balls, ball_diameter_m, pitch_diameter_m, contact_angle_deg], e.g. [9, 7.94e-3, 39.04e-3, 0.0].
+    #   Default (not set): the catalog geometry. (An empty YAML list has no ROS type, so leave it out.)
     window_s: 1.0                   # analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
     hop_s: 0.5                      # time between analyses [s], 0 < x <= 60
     reliable: false                 # inputs: false = sensor-data QoS (REP-2003), true = reliable depth 10; start-up only

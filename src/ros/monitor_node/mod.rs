@@ -18,7 +18,7 @@ use anyhow::Context as _;
 use futures::StreamExt as _;
 use ros2_client::{Node, ParameterValue};
 
-use crate::bearing::{Bearing, Catalog};
+use crate::bearing::Bearing;
 use crate::monitor::{vibration_scale, Freshness};
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
@@ -33,7 +33,7 @@ use crate::ros::qos;
 
 use analysis::Channel;
 use expectations::ExpectationCache;
-use params::{declared, validate, MonitorSettings};
+use params::{declared, resolve_bearing, validate, MonitorSettings};
 
 struct State {
     settings: Arc<Mutex<MonitorSettings>>,
@@ -67,9 +67,12 @@ impl State {
                 *c = Channel::new(&c.frame_id, &current);
             }
         }
-        if current.bearing != self.applied.bearing {
-            if let Ok(b) = Catalog::builtin().get(&current.bearing) {
-                self.bearing = b.clone();
+        if current.bearing != self.applied.bearing
+            || current.bearing_geometry != self.applied.bearing_geometry
+        {
+            match resolve_bearing(&current.bearing, &current.bearing_geometry) {
+                Ok(b) => self.bearing = b,
+                Err(e) => eprintln!("warning: bearing not changed: {e}"),
             }
         }
         self.applied = current;
@@ -141,7 +144,8 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
     for (name, value) in &setup.parameters {
         start.apply(name, value);
     }
-    let bearing = Catalog::builtin().get(&start.bearing)?.clone();
+    let bearing = resolve_bearing(&start.bearing, &start.bearing_geometry)
+        .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     let settings = Arc::new(Mutex::new(start.clone()));
     let on_set = {
         let settings = Arc::clone(&settings);

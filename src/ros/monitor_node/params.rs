@@ -3,7 +3,7 @@
 
 use ros2_client::ParameterValue;
 
-use crate::bearing::Catalog;
+use crate::bearing::{Bearing, Catalog};
 use crate::monitor::{ImuAxis, SpeedUnit};
 
 /// Vibration input types.
@@ -16,6 +16,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
     use ParameterValue::{Boolean, Double, Integer, String as Str};
     vec![
         ("bearing", Str("SKF-6205".into())),
+        ("bearing_geometry", ParameterValue::DoubleArray(Vec::new())),
         ("window_s", Double(1.0)),
         ("hop_s", Double(0.5)),
         ("reliable", Boolean(false)),
@@ -51,6 +52,9 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
             .get(id)
             .map(|_| ())
             .map_err(|e| format!("bearing: {e}")),
+        ("bearing_geometry", ParameterValue::DoubleArray(g)) => {
+            resolve_bearing("SKF-6205", g).map(|_| ())
+        }
         ("window_s", Double(v)) => positive(name, *v, 60.0),
         ("hop_s", Double(v)) => positive(name, *v, 60.0),
         ("load_n", Double(v)) => positive(name, *v, 1e6),
@@ -76,11 +80,46 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
     }
 }
 
+/// The monitored bearing: catalog entry `id`, with its geometry replaced by `geometry`
+/// when that is `[balls, ball_diameter_m, pitch_diameter_m, contact_angle_deg]` (empty:
+/// the catalog's).
+pub fn resolve_bearing(id: &str, geometry: &[f64]) -> Result<Bearing, String> {
+    let mut b = Catalog::builtin()
+        .get(id)
+        .map_err(|e| format!("bearing: {e}"))?
+        .clone();
+    match geometry {
+        [] => {}
+        [n, d, pitch, angle_deg] => {
+            if !(n.fract() == 0.0 && (3.0..=100.0).contains(n)) {
+                return Err(format!("bearing_geometry: balls must be an integer 3..=100, got {n}"));
+            }
+            if !(angle_deg.is_finite() && (0.0..=60.0).contains(angle_deg)) {
+                return Err(format!("bearing_geometry: contact angle must be 0..=60 deg, got {angle_deg}"));
+            }
+            b.balls = *n as u32;
+            b.ball_diameter_m = *d;
+            b.pitch_diameter_m = *pitch;
+            b.contact_angle_rad = angle_deg.to_radians();
+            b.validate().map_err(|e| format!("bearing_geometry: {e}"))?;
+        }
+        _ => {
+            return Err(format!(
+                "bearing_geometry must be [] or [balls, ball_diameter_m, pitch_diameter_m, contact_angle_deg], got {} values",
+                geometry.len()
+            ))
+        }
+    }
+    Ok(b)
+}
+
 /// The monitor's settings as the node reads them (start values, then every accepted set).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MonitorSettings {
     /// Catalog id of the monitored bearing.
     pub bearing: String,
+    /// Geometry override (see [`resolve_bearing`]).
+    pub bearing_geometry: Vec<f64>,
     /// Analysis window [s].
     pub window_s: f64,
     /// Time between analyses [s].
@@ -119,6 +158,7 @@ impl Default for MonitorSettings {
     fn default() -> Self {
         let mut s = MonitorSettings {
             bearing: String::new(),
+            bearing_geometry: Vec::new(),
             window_s: 1.0,
             hop_s: 0.5,
             reliable: false,
@@ -149,6 +189,9 @@ impl MonitorSettings {
         use ParameterValue::{Boolean, Double, Integer, String as Str};
         match (name, value) {
             ("bearing", Str(s)) => self.bearing.clone_from(s),
+            ("bearing_geometry", ParameterValue::DoubleArray(g)) => {
+                self.bearing_geometry.clone_from(g)
+            }
             ("window_s", Double(v)) => self.window_s = *v,
             ("hop_s", Double(v)) => self.hop_s = *v,
             ("reliable", Boolean(b)) => self.reliable = *b,
@@ -194,6 +237,11 @@ mod tests {
         let mut s = MonitorSettings::default();
         assert_eq!(s.bearing, "SKF-6205");
         s.apply("speed_unit", &ParameterValue::String("Hz".into()));
+        let custom = resolve_bearing("SKF-6205", &[9.0, 7.94e-3, 39.04e-3, 0.0]).unwrap();
+        assert_eq!(custom.balls, 9);
+        assert!(resolve_bearing("SKF-6205", &[9.0, 7.94e-3]).is_err());
+        assert!(resolve_bearing("SKF-6205", &[9.5, 7.94e-3, 39.04e-3, 0.0]).is_err());
+        assert!(resolve_bearing("SKF-6205", &[9.0, 50e-3, 39.04e-3, 0.0]).is_err());
         assert_eq!(s.speed_unit, SpeedUnit::Hz);
     }
 }
