@@ -145,10 +145,21 @@ fn config_from(args: &SimulateArgs) -> Result<ModelConfig> {
     Ok(c)
 }
 
+/// CPU time consumed by the calling thread [s], from Linux's
+/// `/proc/thread-self/schedstat` (NaN where that is not available). On a shared
+/// machine it measures the model's cost better than the wall clock.
+pub fn thread_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let bearing = Catalog::builtin().get(&args.bearing)?;
     let config = config_from(args)?;
     let started = Instant::now();
+    let cpu_start = thread_cpu_seconds();
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent}% ({eta} left)")
@@ -165,6 +176,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     .with_context(|| format!("simulating {} at {} r/min", bearing.id, args.rpm))?;
     bar.finish_and_clear();
     let wall_s = started.elapsed().as_secs_f64();
+    let cpu_s = thread_cpu_seconds() - cpu_start;
     let simulated_s = config.output.transient_s + config.output.duration_s;
     let f = response.frequencies;
     let signal = response.signals.measured();
@@ -187,7 +199,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "{} {} r/min, {} N, Ra {} um ({:?} model)",
             bearing.id, args.rpm, args.load_n, args.defect_um, args.model
         );
-        plot(path, &title, &response, &lines, f.bpfo_hz)?;
+        let resonance_hz = config.housing.map(|h| h.resonator_frequency_hz);
+        plot(path, &title, &response, &lines, f.bpfo_hz, resonance_hz)?;
     }
     let stats = response.stats;
     if args.json {
@@ -214,6 +227,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "simulated_s": simulated_s,
             "wall_s": wall_s,
             "realtime_factor": simulated_s / wall_s,
+            "cpu_s": if cpu_s.is_finite() { Some(cpu_s) } else { None },
+            "cpu_realtime_factor": if cpu_s.is_finite() { Some(simulated_s / cpu_s) } else { None },
         });
         writeln!(std::io::stdout().lock(), "{}", serde_json::to_string(&out)?)
             .context("writing the JSON to stdout")?;
@@ -233,12 +248,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             f.bpfo_hz, bpfo.amplitude
         );
         println!(
-            "  {} steps ({} rejected), {} rhs calls, {:.3} s wall, {:.1} x real time",
+            "  {} steps ({} rejected), {} rhs calls, {:.3} s wall ({:.1} x real time), {:.3} s CPU ({:.1} x)",
             stats.steps,
             stats.rejected,
             stats.rhs_evaluations,
             wall_s,
-            simulated_s / wall_s
+            simulated_s / wall_s,
+            cpu_s,
+            simulated_s / cpu_s
         );
     }
     Ok(())
@@ -285,6 +302,7 @@ fn plot(
     r: &Response,
     lines: &[crate::model::ExpectedLine],
     bpfo_hz: f64,
+    resonance_hz: Option<f64>,
 ) -> Result<()> {
     let signal = r.signals.measured();
     let spectrum = amplitude_spectrum(signal, r.sample_rate_hz, Window::Hann)?;
@@ -300,17 +318,30 @@ fn plot(
         hz: bpfo_hz,
     });
     let f = r.frequencies;
-    let harmonic_markers: Vec<Marker> = (1..=20)
-        .map(|k| Marker {
-            label: format!("{k}xBPFI"),
-            hz: f64::from(k) * f.bpfi_hz,
-        })
-        .collect();
-    let wide = (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0);
-    let y_label = if r.signals.sensor_accel_m_s2.is_empty() {
-        "inner race a_y [m/s^2]"
+    let harmonic_markers: Vec<Marker> = match resonance_hz {
+        // A wide band with the housing: 20 harmonics would be one red smear.
+        Some(hz) => vec![Marker {
+            label: "housing resonance".into(),
+            hz,
+        }],
+        None => (1..=20)
+            .map(|k| Marker {
+                label: format!("{k}xBPFI"),
+                hz: f64::from(k) * f.bpfi_hz,
+            })
+            .collect(),
+    };
+    let sensor = !r.signals.sensor_accel_m_s2.is_empty();
+    // The housing's resonance (a few kHz) is the point of its signal: show all of it.
+    let wide = if sensor {
+        0.5 * r.sample_rate_hz
     } else {
-        "sensor a [m/s^2]"
+        (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0)
+    };
+    let y_label = if sensor {
+        "housing sensor a [m/s^2]"
+    } else {
+        "inner race a_y [m/s^2]"
     };
     spectrum_panels(
         path,
