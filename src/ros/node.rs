@@ -215,6 +215,47 @@ fn coerce(declared: &ParameterValue, value: ParameterValue) -> ParameterValue {
     }
 }
 
+/// The shared `main` of the ROS executables: split `--ros-args` from the program's own
+/// options (clap type `C`, shown as `name`), read ROS_DOMAIN_ID, run, and turn an error
+/// into one line on stderr and exit code 1.
+pub fn run_executable<C: clap::Parser>(
+    name: &str,
+    run: impl FnOnce(&RosArgs, u16, C) -> anyhow::Result<()>,
+) -> std::process::ExitCode {
+    use anyhow::Context as _;
+    let result = super::args::parse_ros_args(std::env::args().skip(1))
+        .context("bad ROS arguments")
+        .and_then(|parsed| {
+            let cli = match C::try_parse_from(
+                std::iter::once(name.to_string()).chain(parsed.program.iter().cloned()),
+            ) {
+                Ok(cli) => cli,
+                // --help / --version: print and succeed.
+                Err(e) if !e.use_stderr() => {
+                    let _ = e.print();
+                    return Ok(());
+                }
+                Err(e) => {
+                    let text = e.to_string();
+                    let first = text.lines().next().unwrap_or_default();
+                    anyhow::bail!(
+                        "{} (ROS parameters go after --ros-args: -p name:=value; see --help)",
+                        first.trim_start_matches("error: ")
+                    )
+                }
+            };
+            let domain = domain_id_from(std::env::var("ROS_DOMAIN_ID").ok().as_deref())?;
+            run(&parsed.ros, domain, cli)
+        });
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
