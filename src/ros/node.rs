@@ -256,6 +256,32 @@ pub fn run_executable<C: clap::Parser>(
     }
 }
 
+/// Parameter check shared by the nodes' validators: `0 < v <= max`.
+pub fn positive(name: &str, v: f64, max: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 && v <= max {
+        Ok(())
+    } else {
+        Err(format!("{name} must be > 0 and <= {max}, got {v}"))
+    }
+}
+
+/// Parameter check shared by the nodes' validators: `lo <= v <= hi`.
+pub fn range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(format!("{name} must be in {lo}..={hi}, got {v}"))
+    }
+}
+
+/// Parameter check shared by the nodes' validators: `bearing` names a catalog entry.
+pub fn catalog_bearing(id: &str) -> Result<(), String> {
+    crate::bearing::Catalog::builtin()
+        .get(id)
+        .map(|_| ())
+        .map_err(|e| format!("bearing: {e}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,6 +5,7 @@ use ros2_client::ParameterValue;
 
 use crate::bearing::{Bearing, Catalog};
 use crate::monitor::{ImuAxis, SpeedUnit};
+use crate::ros::node::{catalog_bearing, positive};
 
 /// Vibration input types.
 pub const VIBRATION_INPUTS: [&str; 2] = ["vibration_batch", "imu"];
@@ -36,22 +37,11 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
     ]
 }
 
-fn positive(name: &str, v: f64, max: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 && v <= max {
-        Ok(())
-    } else {
-        Err(format!("{name} must be > 0 and <= {max}, got {v}"))
-    }
-}
-
 /// Refuses values the monitor cannot work with; the reason goes back to the caller.
 pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
     use ParameterValue::{Double, Integer, String as Str};
     match (name, value) {
-        ("bearing", Str(id)) => Catalog::builtin()
-            .get(id)
-            .map(|_| ())
-            .map_err(|e| format!("bearing: {e}")),
+        ("bearing", Str(id)) => catalog_bearing(id),
         ("bearing_geometry", ParameterValue::DoubleArray(g)) => {
             resolve_bearing("SKF-6205", g).map(|_| ())
         }

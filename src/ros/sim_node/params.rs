@@ -3,7 +3,7 @@
 use ros2_client::ParameterValue;
 
 use super::profile::SpeedProfile;
-use crate::bearing::Catalog;
+use crate::ros::node::{catalog_bearing, range};
 
 /// Every parameter with its default.
 pub fn declared() -> Vec<(&'static str, ParameterValue)> {
@@ -27,22 +27,11 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
     ]
 }
 
-fn range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} must be in {lo}..={hi}, got {v}"))
-    }
-}
-
 /// Refuses values the simulator cannot run with (with the reason).
 pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
     use ParameterValue::{Double, Integer, String as Str};
     match (name, value) {
-        ("bearing", Str(id)) => Catalog::builtin()
-            .get(id)
-            .map(|_| ())
-            .map_err(|e| format!("bearing: {e}")),
+        ("bearing", Str(id)) => catalog_bearing(id),
         ("rpm" | "rpm_end", Double(v)) => range(name, *v, 0.0, 20_000.0),
         ("profile", Str(s)) => SpeedProfile::parse(s).map(|_| ()),
         ("profile_period_s", Double(v)) => range(name, *v, 0.01, 1e6),
