@@ -32,7 +32,11 @@ PACKAGES=(
     "ros-jazzy-python-cmake-module==0.11.1"
     "catkin_pkg==1.1.1"
     "cmake==4.5.1"
-    "rosbags"
+    # recorded topics (rosbag2 MCAP read/write), the recordings (.mat) and the example PNG plotter
+    "rosbags==0.11.9"
+    "numpy==2.4.6"
+    "scipy==1.17.1"
+    "matplotlib==3.11.2"
 )
 
 STAMP="$VENV/.bearing-setup-complete"
@@ -62,7 +66,7 @@ fi
 "$VENV/bin/python" -m pip install --quiet --upgrade pip >&2
 "$VENV/bin/python" -m pip install --quiet "${PACKAGES[@]}" >&2
 # smoke test: the middleware and the standard messages import
-"$VENV/bin/python" -c "import rclpy, std_msgs.msg, sensor_msgs.msg, diagnostic_msgs.msg, rosbags; import rosidl_adapter" >&2
+"$VENV/bin/python" -c "import rclpy, std_msgs.msg, sensor_msgs.msg, diagnostic_msgs.msg, rosbags, scipy.io, matplotlib; import rosidl_adapter" >&2
 printf '%s' "$WANT" > "$STAMP"
 echo "setup-python-env: $VENV ready in $(( $(date +%s) - start )) s" >&2
 echo "$VENV"
