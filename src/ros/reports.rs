@@ -36,6 +36,38 @@ impl DiagnosticSpectrum {
     }
 }
 
+/// `m` as one line of JSON: serde_json of the message struct, field names and order as
+/// in msg/FaultSeverity.msg (`header.stamp` as `{"sec", "nanosec"}`). The format of the
+/// monitor's `--json` output and of the offline replay. Non-finite numbers become `null`.
+pub fn fault_severity_json(m: &FaultSeverity) -> String {
+    serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+}
+
+/// A one-line JSON summary of a published spectrum, wrapped as
+/// `{"spectrum_summary": {header, kind, start_hz, step_hz, bins, peak_hz, peak, line_names, line_hz}}`
+/// (the magnitudes themselves are left out; `peak` is the largest magnitude, at `peak_hz`).
+pub fn diagnostic_spectrum_summary_json(m: &DiagnosticSpectrum) -> String {
+    let (peak_k, peak) =
+        m.magnitudes.iter().enumerate().fold(
+            (0, 0.0_f32),
+            |best, (k, &v)| if v > best.1 { (k, v) } else { best },
+        );
+    let summary = serde_json::json!({
+        "spectrum_summary": {
+            "header": m.header,
+            "kind": m.kind,
+            "start_hz": m.start_hz,
+            "step_hz": m.step_hz,
+            "bins": m.magnitudes.len(),
+            "peak_hz": m.start_hz + peak_k as f64 * m.step_hz,
+            "peak": peak,
+            "line_names": m.line_names,
+            "line_hz": m.line_hz,
+        }
+    });
+    summary.to_string()
+}
+
 impl FaultSeverity {
     /// A report for `bearing_id` at `shaft_rpm` with the kinematic fault frequencies
     /// filled in and every diagnosis field at its "nothing found" value (fault `none`,
@@ -78,6 +110,7 @@ impl FaultSeverity {
 mod tests {
     use super::*;
     use crate::bearing::{fault_frequencies, Catalog};
+    use crate::ros::messages::builtin_interfaces::Time;
 
     #[test]
     fn spectrum_message_keeps_axis_and_lines() {
@@ -118,5 +151,45 @@ mod tests {
             (FaultSeverity::OK, "none", false)
         );
         assert_eq!(m.expected_line_names.len(), m.measured_line_amplitude.len());
+    }
+
+    #[test]
+    fn json_lines_round_trip_and_summarise() {
+        let bearing = Catalog::builtin().get("SKF-6205").unwrap();
+        let f = fault_frequencies(bearing, 30.0);
+        let header = Header::new(Time::from_nanos(12_500_000_000), "de_accel");
+        let mut m = FaultSeverity::kinematics(header.clone(), "SKF-6205", 1800.0, &f);
+        m.fault = "inner_race".into();
+        m.confidence = 0.75;
+        let line = fault_severity_json(&m);
+        assert!(!line.contains('\n'));
+        let back: FaultSeverity = serde_json::from_str(&line).unwrap();
+        assert_eq!(back, m);
+        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["header"]["stamp"]["sec"], 12);
+        assert_eq!(v["header"]["stamp"]["nanosec"], 500_000_000);
+
+        let s = Spectrum {
+            start_hz: 1.0,
+            step_hz: 0.5,
+            values: vec![0.0, 3.0, 1.0],
+        };
+        let lines = [MarkedLine {
+            name: "BPFI".into(),
+            hz: f.bpfi_hz,
+        }];
+        let spec = DiagnosticSpectrum::from_spectrum(header, DiagnosticSpectrum::RAW, &s, &lines);
+        let v: serde_json::Value =
+            serde_json::from_str(&diagnostic_spectrum_summary_json(&spec)).unwrap();
+        let sum = &v["spectrum_summary"];
+        assert_eq!(
+            (sum["kind"].as_u64(), sum["bins"].as_u64()),
+            (Some(0), Some(3))
+        );
+        assert_eq!(
+            (sum["peak_hz"].as_f64(), sum["peak"].as_f64()),
+            (Some(1.5), Some(3.0))
+        );
+        assert_eq!(sum["line_names"][0], "BPFI");
     }
 }

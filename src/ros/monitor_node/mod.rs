@@ -30,6 +30,7 @@ use crate::ros::messages::{
 };
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
+use crate::ros::reports;
 
 use analysis::Channel;
 use expectations::ExpectationCache;
@@ -133,8 +134,11 @@ impl State {
 }
 
 /// Runs the monitor node until the process is stopped. `args` are the parsed ROS
-/// arguments; `domain_id` from ROS_DOMAIN_ID.
-pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
+/// arguments; `domain_id` from ROS_DOMAIN_ID. With `json`, every published
+/// FaultSeverity is also printed to stdout as one JSON line
+/// ([`reports::fault_severity_json`]), each DiagnosticSpectrum as a summary line
+/// ([`reports::diagnostic_spectrum_summary_json`]).
+pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
     for name in &setup.ignored_overrides {
@@ -217,6 +221,12 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         let spectrum_pub = Rc::new(spectrum_pub);
         move |out: Option<analysis::HopOutput>| {
             if let Some(out) = out {
+                if json {
+                    println!("{}", reports::fault_severity_json(&out.severity));
+                    for s in &out.spectra {
+                        println!("{}", reports::diagnostic_spectrum_summary_json(s));
+                    }
+                }
                 if let Err(e) = severity_pub.publish(out.severity) {
                     eprintln!("warning: FaultSeverity not sent: {e:?}");
                 }
