@@ -4,8 +4,17 @@
 #
 # Usage: launch-scripts/test-ros.sh          (exit 0 only when every check passed)
 #   sets up the Python venv and the interface package on first use (cached), builds
-#   ros_probe, starts it on ROS_DOMAIN_ID=17 under /line1/probe with -p/--params-file
-#   overrides, and runs tests/python/ros_interop.py against it.
+#   ros_probe, bearing_sim and bearing_monitor, then runs the scenarios:
+#   rust-first / rclpy-first  tests/python/ros_interop.py against ros_probe (/line1/probe);
+#   nodes       tests/python/monitor_interop.py against bearing_sim + bearing_monitor;
+#   json        bearing_monitor --json + bearing_sim: tests/python/monitor_json_interop.py
+#               (what rclpy receives equals the monitor's JSON, field by field) and
+#               tests/python/examples_interop.py (examples/rclpy/ printer and plotter);
+#   recordings  tests/python/publish_recording.py plays CWRU 105 and 130 from rclpy at real
+#               time; the monitor must report inner_race and outer_race. Needs the
+#               recordings (BEARING_DATA_DIR, default ../shared/data): without them this
+#               scenario is reported SKIPPED with the reason (BEARING_REQUIRE_DATA=1: FAIL).
+#   BEARING_TEST_ROS_OUT=DIR keeps the outputs (monitor JSON, the plotter's PNG) in DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
@@ -22,7 +31,9 @@ fi
 # --- inside the namespace from here on
 VENV="$BEARING_ROS_VENV"
 PROBE="${CARGO_TARGET_DIR:-$ROOT/target}/debug/ros_probe"
-OUT="$(mktemp -d)"
+OUT="${BEARING_TEST_ROS_OUT:-$(mktemp -d)}"
+mkdir -p "$OUT"
+DATA="${BEARING_DATA_DIR:-$ROOT/../shared/data}"
 export ROS_DOMAIN_ID=17
 export ROS_DISTRO=jazzy
 
@@ -44,7 +55,7 @@ cleanup() {
         kill "$pid" 2>/dev/null || true
         wait "$pid" 2>/dev/null || true
     done
-    rm -rf "$OUT"
+    [[ -n "${BEARING_TEST_ROS_OUT:-}" ]] || rm -rf "$OUT"
 }
 trap cleanup EXIT
 
@@ -112,11 +123,62 @@ run_nodes() {
     return "$status"
 }
 
+# Scenario "json": bearing_monitor --json fed by bearing_sim (seed 1 from params/sim.yaml);
+# rclpy checks what it receives against the monitor's own JSON lines, then runs the
+# examples in examples/rclpy/ against the same nodes.
+run_json() {
+    local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" sim_pid mon_pid
+    echo "== scenario json"
+    ROS_DOMAIN_ID=19 "$bin/bearing_monitor" --json --ros-args --params-file params/monitor.yaml -r __ns:=/json \
+        > "$OUT/monitor-json.out" 2> "$OUT/monitor-json.err" &
+    mon_pid=$!
+    ROS_DOMAIN_ID=19 "$bin/bearing_sim" --duration-s 300 --ros-args --params-file params/sim.yaml -r __ns:=/json \
+        > "$OUT/sim-json.out" 2> "$OUT/sim-json.err" &
+    sim_pid=$!
+    ROS_DOMAIN_ID=19 "$VENV/bin/python" tests/python/monitor_json_interop.py --ns /json \
+        --json-file "$OUT/monitor-json.out" --duration 8 --timeout 30 || status=$?
+    ROS_DOMAIN_ID=19 "$VENV/bin/python" tests/python/examples_interop.py --ns /json \
+        --json-file "$OUT/monitor-json.out" --png "$OUT/spectrum.png" --timeout 30 || status=1
+    kill "$sim_pid" "$mon_pid" 2>/dev/null || true
+    wait "$sim_pid" "$mon_pid" 2>/dev/null || true
+    grep -h "^error" "$OUT/monitor-json.err" "$OUT/sim-json.err" >&2 && status=1
+    return "$status"
+}
+
+# Scenario "recordings": rclpy publishes real CWRU recordings (VibrationBatch in g at
+# 12 kHz, ShaftSpeed from the file) at real time to a fresh bearing_monitor each.
+run_recordings() {
+    local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" mon_pid file fault
+    echo "== scenario recordings"
+    if [[ ! -f "$DATA/MANIFEST.tsv" ]]; then
+        echo "!! SKIPPED scenario recordings: no $DATA/MANIFEST.tsv (set BEARING_DATA_DIR to the folder of ../shared/data)"
+        [[ "${BEARING_REQUIRE_DATA:-}" == "1" ]] && { echo "FAIL BEARING_REQUIRE_DATA=1 and no recordings" >&2; return 1; }
+        SKIPPED=$((SKIPPED + 1))
+        return 0
+    fi
+    for pair in "12k_Drive_End_IR007_0_105.mat inner_race" "12k_Drive_End_OR007@6_0_130.mat outer_race"; do
+        read -r file fault <<< "$pair"
+        echo "-- $file (expect $fault)"
+        ROS_DOMAIN_ID=20 "$bin/bearing_monitor" --json --ros-args --params-file params/monitor.yaml -r __ns:=/rec \
+            > "$OUT/monitor-rec.out" 2> "$OUT/monitor-rec.err" &
+        mon_pid=$!
+        ROS_DOMAIN_ID=20 "$VENV/bin/python" tests/python/publish_recording.py --mat "$DATA/cwru/$file" \
+            --ns /rec --expect "$fault" || status=1
+        kill "$mon_pid" 2>/dev/null || true
+        wait "$mon_pid" 2>/dev/null || true
+        grep -h "^error" "$OUT/monitor-rec.err" >&2 && status=1
+    done
+    return "$status"
+}
+
 start_ns=$(date +%s%N)
 failed=0
+SKIPPED=0
 run_scenario rust-first || failed=$((failed + 1))
 run_scenario rclpy-first || failed=$((failed + 1))
 run_nodes || failed=$((failed + 1))
+run_json || failed=$((failed + 1))
+run_recordings || failed=$((failed + 1))
 echo "test-ros: wall time $(( ($(date +%s%N) - start_ns) / 1000000 )) ms"
-echo "test-ros: $((3 - failed)) passed, $failed failed"
+echo "test-ros: $((5 - failed - SKIPPED)) passed, $failed failed, $SKIPPED skipped"
 [[ "$failed" -eq 0 ]]
