@@ -165,7 +165,7 @@ fn mfpt_like_struct_becomes_a_recording_with_rate_and_speed() {
     let rec = read_mat_bytes(&mfpt_like().build(), Path::new("mfpt.mat")).expect("valid file");
     let gs = rec.channel(None).expect("the only signal");
     assert_eq!(gs.name, "bearing.gs");
-    assert_eq!(gs.unit, Unit::G);
+    assert_eq!(gs.unit, Some(Unit::G));
     assert_eq!(gs.samples, signal(64));
     assert_eq!(
         rec.channel(Some("gs")).expect("short name").name,
@@ -198,7 +198,7 @@ fn cwru_like_file_gives_speed_short_names_and_a_rate_only_from_the_name() {
     ] {
         let ch = rec.channel(Some(short)).expect("short name");
         assert_eq!(ch.name, full);
-        assert_eq!(ch.unit, Unit::G);
+        assert_eq!(ch.unit, Some(Unit::G));
     }
     assert_eq!(
         rec.channel(Some("X105_FE_time")).expect("exact").name,
@@ -246,7 +246,7 @@ fn matrices_split_into_channels_along_their_short_dimension() {
     // Column-major: tall column 1 holds 5..9; wide row 1 holds 1, 3, 5, 7.
     assert_eq!(rec.channels[1].samples, [5.0, 6.0, 7.0, 8.0, 9.0]);
     assert_eq!(rec.channels[3].samples, [1.0, 3.0, 5.0, 7.0]);
-    assert_eq!(rec.channels[0].unit, Unit::Unknown);
+    assert_eq!(rec.channels[0].unit, None);
 }
 
 #[test]

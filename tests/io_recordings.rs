@@ -17,7 +17,7 @@ fn check_signal(rec: &Recording, ch: &Channel, n_samples: usize) {
         n_samples,
         "{what}: sample count vs MANIFEST"
     );
-    assert_eq!(ch.unit, Unit::G, "{what}");
+    assert_eq!(ch.unit, Some(Unit::G), "{what}");
     assert!(
         ch.samples.iter().all(|x| x.is_finite()),
         "{what}: non-finite samples"

@@ -61,7 +61,7 @@ fn integer_wav_channels_are_scaled_to_full_scale_and_named_by_index() {
         let ch0 = &rec.channels[0];
         let ch1 = &rec.channels[1];
         assert_eq!(ch0.samples.len(), 100);
-        assert_eq!(ch0.unit, Unit::Unknown);
+        assert_eq!(ch0.unit, None);
         assert!(
             (ch0.samples[0] - 0.5).abs() < 1e-9,
             "{bits} bit: {}",
@@ -131,9 +131,9 @@ fn csv_with_a_time_column_gives_rate_units_and_channels() {
     assert_eq!(rec.channel_names(), ["accel", "a_y", "raw"]);
     let rate = rec.sample_rate_hz.expect("rate from the time column");
     assert!((rate - fs).abs() < 1e-6, "{rate}");
-    assert_eq!(rec.channels[0].unit, Unit::G);
-    assert_eq!(rec.channels[1].unit, Unit::MetersPerSecond2);
-    assert_eq!(rec.channels[2].unit, Unit::Unknown);
+    assert_eq!(rec.channels[0].unit, Some(Unit::G));
+    assert_eq!(rec.channels[1].unit, Some(Unit::MetersPerSecondSquared));
+    assert_eq!(rec.channels[2].unit, None);
     assert_eq!(
         rec.channels[2].samples,
         (0..50).map(f64::from).collect::<Vec<_>>()
@@ -176,12 +176,12 @@ fn written_csv_reads_back_exactly() {
             Channel {
                 name: "accel".into(),
                 samples: signal(0.1),
-                unit: Unit::G,
+                unit: Some(Unit::G),
             },
             Channel {
                 name: "a_si".into(),
                 samples: signal(0.7),
-                unit: Unit::MetersPerSecond2,
+                unit: Some(Unit::MetersPerSecondSquared),
             },
         ],
         sample_rate_hz: Some(fs),

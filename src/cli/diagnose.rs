@@ -120,13 +120,13 @@ pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
         bail!("shaft speed must be a finite speed > 0 r/min, got {rpm}");
     }
     let unit = match args.unit.as_deref() {
-        Some("g") => Unit::G,
-        Some("m/s2") | Some("m/s^2") => Unit::MetersPerSecondSquared,
-        Some(other) => bail!("--unit must be g or m/s2, got `{other}`"),
+        Some(text) => match Unit::parse(text) {
+            Some(unit) => unit,
+            None => bail!("--unit must be g or m/s2, got `{text}`"),
+        },
         None => match channel.unit {
-            crate::io::Unit::G => Unit::G,
-            crate::io::Unit::MetersPerSecond2 => Unit::MetersPerSecondSquared,
-            crate::io::Unit::Unknown => bail!(
+            Some(unit) => unit,
+            None => bail!(
                 "the unit of channel {} is not stated in the file: pass --unit g|m/s2",
                 channel.name
             ),

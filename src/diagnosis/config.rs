@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Unit of the input samples.
+/// Unit of acceleration samples: the one unit type of the project (files, messages,
+/// command line and diagnosis all use it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Unit {
@@ -19,6 +20,24 @@ impl Unit {
         match self {
             Unit::G => 9.80665,
             Unit::MetersPerSecondSquared => 1.0,
+        }
+    }
+
+    /// The unit named by `text`: `g`, or `m/s^2` with its usual spellings (`m/s2`,
+    /// `m/s²`, `m s^-2`); `None` for anything else (surrounding blanks ignored).
+    pub fn parse(text: &str) -> Option<Unit> {
+        match text.trim() {
+            "g" => Some(Unit::G),
+            "m/s^2" | "m/s2" | "m/s²" | "m s^-2" => Some(Unit::MetersPerSecondSquared),
+            _ => None,
+        }
+    }
+
+    /// The symbol written in files and messages: `g` or `m/s^2`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::G => "g",
+            Unit::MetersPerSecondSquared => "m/s^2",
         }
     }
 }
@@ -105,5 +124,23 @@ impl Default for AnalysisConfig {
             calibration_gain: None,
             error_defect_m: 0.5e-3,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Unit;
+
+    #[test]
+    fn units_parse_from_their_spellings_and_round_trip_through_the_symbol() {
+        for unit in [Unit::G, Unit::MetersPerSecondSquared] {
+            assert_eq!(Unit::parse(unit.symbol()), Some(unit));
+        }
+        assert_eq!(Unit::parse(" m/s2 "), Some(Unit::MetersPerSecondSquared));
+        assert_eq!(Unit::parse("m/s²"), Some(Unit::MetersPerSecondSquared));
+        for bad in ["", "G", "mm/s", "m/s", "gee"] {
+            assert_eq!(Unit::parse(bad), None, "{bad:?}");
+        }
+        assert_eq!(Unit::G.to_m_s2(), 9.80665);
     }
 }

@@ -37,7 +37,7 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         .headers()
         .map_err(|e| fail(error_line(&e), format!("header: {e}")))?
         .clone();
-    let columns: Vec<(String, Unit)> = header.iter().map(split_unit).collect();
+    let columns: Vec<(String, Option<Unit>)> = header.iter().map(split_unit).collect();
     let time_column = columns
         .iter()
         .position(|(name, _)| TIME_COLUMNS.iter().any(|t| name.eq_ignore_ascii_case(t)));
@@ -99,27 +99,22 @@ fn error_line(e: &::csv::Error) -> u64 {
 /// `"accel [g]"` -> (`"accel"`, G); a unit suffix in the name (`sensor_accel_m_s2`,
 /// `accel_g`, as `bearing simulate --csv` writes) is read too and the name kept whole;
 /// a name without a known unit keeps it all.
-fn split_unit(header: &str) -> (String, Unit) {
+fn split_unit(header: &str) -> (String, Option<Unit>) {
     let header = header.trim();
     if header.ends_with("_m_s2") {
-        return (header.to_string(), Unit::MetersPerSecond2);
+        return (header.to_string(), Some(Unit::MetersPerSecondSquared));
     }
     if header.ends_with("_g") {
-        return (header.to_string(), Unit::G);
+        return (header.to_string(), Some(Unit::G));
     }
     for (open, close) in [('[', ']'), ('(', ')')] {
         if let Some(inner) = header.strip_suffix(close) {
             if let Some((name, unit)) = inner.rsplit_once(open) {
-                let unit = match unit.trim() {
-                    "g" => Unit::G,
-                    "m/s^2" | "m/s2" | "m/s²" | "m s^-2" => Unit::MetersPerSecond2,
-                    _ => Unit::Unknown,
-                };
-                return (name.trim().to_string(), unit);
+                return (name.trim().to_string(), Unit::parse(unit));
             }
         }
     }
-    (header.to_string(), Unit::Unknown)
+    (header.to_string(), None)
 }
 
 /// Sample rate from a time column; errors carry the line of the offending row.
@@ -192,9 +187,8 @@ pub fn write_csv<W: std::io::Write>(out: W, recording: &Recording) -> std::io::R
         header.push("time_s".to_string());
     }
     header.extend(recording.channels.iter().map(|c| match c.unit {
-        Unit::G => format!("{} [g]", c.name),
-        Unit::MetersPerSecond2 => format!("{} [m/s^2]", c.name),
-        Unit::Unknown => c.name.clone(),
+        Some(unit) => format!("{} [{}]", c.name, unit.symbol()),
+        None => c.name.clone(),
     }));
     writer.write_record(&header)?;
     let mut row: Vec<String> = Vec::with_capacity(header.len());

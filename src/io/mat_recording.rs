@@ -133,11 +133,11 @@ fn collect_numeric(path: &str, n: NumericArray, found: &mut Found) {
 }
 
 /// CWRU accelerometer variables and MFPT's `gs` field are in g.
-fn unit_of(path: &str) -> Unit {
+fn unit_of(path: &str) -> Option<Unit> {
     if cwru_channel_number(path).is_some() || last_component(path) == "gs" {
-        Unit::G
+        Some(Unit::G)
     } else {
-        Unit::Unknown
+        None
     }
 }
 

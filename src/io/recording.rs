@@ -8,26 +8,7 @@ use super::error::{ChannelError, ReadError};
 /// Largest file [`read_recording`] loads (it reads the whole file into memory).
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
 
-/// Physical unit of a channel's samples.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Unit {
-    /// Standard gravity, 1 g = 9.80665 m/s^2 (CWRU and MFPT accelerometers).
-    G,
-    MetersPerSecond2,
-    /// The file does not say (WAV, CSV without a unit in the header).
-    Unknown,
-}
-
-impl Unit {
-    /// Factor that converts a sample in this unit to m/s^2 (`None` when unknown).
-    pub fn to_meters_per_second2(self) -> Option<f64> {
-        match self {
-            Unit::G => Some(9.80665),
-            Unit::MetersPerSecond2 => Some(1.0),
-            Unit::Unknown => None,
-        }
-    }
-}
+pub use crate::diagnosis::Unit;
 
 /// One signal of a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,7 +16,9 @@ pub struct Channel {
     /// Variable or column name: `X105_DE_time`, `bearing.gs`, `ch0`, `accel_x`.
     pub name: String,
     pub samples: Vec<f64>,
-    pub unit: Unit,
+    /// Unit of the samples; `None` when the file does not say (WAV, CSV without a
+    /// unit in the header).
+    pub unit: Option<Unit>,
 }
 
 /// Where a recording's sample rate came from.

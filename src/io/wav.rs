@@ -2,7 +2,7 @@
 //!
 //! Channels are named `ch0`, `ch1`, ... in file order. Integer samples are scaled to
 //! full scale +-1 (divided by 2^(bits-1)); float samples are kept as stored. The unit is
-//! [`Unit::Unknown`]; the sample rate is the header's.
+//! unit `None`; the sample rate is the header's.
 
 use std::io::Cursor;
 use std::path::Path;
@@ -10,7 +10,7 @@ use std::path::Path;
 use hound::{SampleFormat, WavReader};
 
 use super::error::ReadError;
-use super::recording::{Channel, Recording, SampleRateSource, Unit};
+use super::recording::{Channel, Recording, SampleRateSource};
 
 /// Reads a WAV file held in memory; `source` names it in errors and the result.
 pub fn read_wav_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadError> {
@@ -54,7 +54,7 @@ pub fn read_wav_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
             .map(|(k, samples)| Channel {
                 name: format!("ch{k}"),
                 samples,
-                unit: Unit::Unknown,
+                unit: None,
             })
             .collect(),
         sample_rate_hz: Some(f64::from(spec.sample_rate)),

@@ -56,12 +56,14 @@ impl SpeedUnit {
 }
 
 /// Factor that turns a vibration sample in `unit` into m/s^2.
+/// An empty unit is taken as m/s^2 (the message's documented preferred unit).
 pub fn vibration_scale(unit: &str) -> Result<f64, InputError> {
-    match unit {
-        "m/s^2" | "m/s2" | "" => Ok(1.0),
-        "g" => Ok(9.80665),
-        _ => Err(InputError::VibrationUnit(unit.to_string())),
+    if unit.is_empty() {
+        return Ok(1.0);
     }
+    crate::diagnosis::Unit::parse(unit)
+        .map(crate::diagnosis::Unit::to_m_s2)
+        .ok_or_else(|| InputError::VibrationUnit(unit.to_string()))
 }
 
 /// The linear-acceleration axis read from sensor_msgs/Imu.
