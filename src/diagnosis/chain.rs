@@ -3,14 +3,15 @@
 use super::config::{AnalysisConfig, BandChoice, Unit};
 use super::decision::{classify_path, combine_paths, explain_away, Fault};
 use super::families::{extended_comb, family_lines, family_orders, FaultFamily};
-use super::floor::{lookalike_mask, NormalizedSpectrum};
 use super::levels::{iso_boundaries_mm_s, iso_index, iso_zone, OverallLevels};
+use super::lookalikes::lookalike_mask;
 use super::report::{Diagnosis, Expectation, FamilyReport, PathReport};
 use super::search::{fit_family, slip_step, thresholds};
 use super::severity::{severity, SeverityInput};
 use super::DiagnosisError;
 use crate::bearing::{Bearing, FaultOrders};
 use crate::dsp;
+use crate::dsp::NormalizedSpectrum;
 
 /// Fewest samples accepted (a shorter block cannot resolve a slip factor).
 const MIN_SAMPLES: usize = 2048;

@@ -37,8 +37,8 @@
 pub mod config;
 pub mod decision;
 pub mod families;
-pub mod floor;
 pub mod levels;
+pub mod lookalikes;
 pub mod search;
 pub mod severity;
 

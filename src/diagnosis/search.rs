@@ -1,9 +1,9 @@
 //! One-family search over a common slip factor, and the detection thresholds.
 
 use super::families::{family_lines, FaultFamily, LineKind, LineSpec};
-use super::floor::NormalizedSpectrum;
 use super::AnalysisConfig;
 use crate::bearing::FaultOrders;
+use crate::dsp::NormalizedSpectrum;
 use serde::Serialize;
 
 /// Detection thresholds on the power-to-floor ratio z (exponential tail exp(-z)).

@@ -1,119 +1,118 @@
-//! Robust local noise floor of a spectrum: the running median over a window in Hz.
-//! A median ignores the few lines in the window, so the floor follows the broadband
-//! level (and its slow colouring) but not the peaks: peak / floor is a line's SNR.
+//! Noise floor of an envelope spectrum and the spectrum normalised by it.
+//!
+//! For Gaussian noise the bins of a squared-envelope spectrum are, to a good
+//! approximation, complex Gaussian: their power |X|^2 is exponential (chi-square with 2
+//! degrees of freedom), P(|X|^2 > T x mean) = exp(-T). The mean is estimated robustly as
+//! median / ln 2 over a window around the bin that leaves out the bin's neighbourhood
+//! (so that the line being tested does not raise its own floor) and the masked bins
+//! (look-alike lines the caller knows of, e.g. shaft harmonics).
 
-use super::{DspError, Spectrum};
+use super::Spectrum;
 
-/// Running median of `spectrum` over a window of `window_hz` centred on each bin
-/// (truncated at the ends of the axis). Same axis as the input.
-pub fn noise_floor(spectrum: &Spectrum, window_hz: f64) -> Result<Spectrum, DspError> {
-    let half = half_width_bins(spectrum, window_hz)?;
-    let v = &spectrum.values;
-    let mut scratch = Vec::with_capacity(2 * half + 1);
-    let values = (0..v.len())
-        .map(|i| {
-            let lo = i.saturating_sub(half);
-            let hi = (i + half + 1).min(v.len());
-            scratch.clear();
-            scratch.extend_from_slice(&v[lo..hi]);
-            median(&mut scratch).unwrap_or(0.0)
-        })
-        .collect();
-    Ok(Spectrum {
-        start_hz: spectrum.start_hz,
-        step_hz: spectrum.step_hz,
-        values,
-    })
+/// Bins excluded from the floor on either side of the tested bin (beyond the line window).
+const FLOOR_GUARD_BINS: usize = 3;
+/// Smallest floor half-window in bins (a median of fewer bins is too noisy).
+const FLOOR_MIN_BINS: usize = 20;
+
+/// Power-to-floor ratios of an envelope spectrum.
+#[derive(Debug, Clone)]
+pub struct NormalizedSpectrum {
+    /// Bin spacing [Hz].
+    pub step_hz: f64,
+    /// |X|^2 / mean floor power, per bin (0 for masked bins and beyond `max_hz`).
+    pub z: Vec<f64>,
+    /// Floor amplitude (sqrt of mean floor power) per bin, in the spectrum's unit.
+    pub floor_amplitude: Vec<f64>,
+    /// Bins masked as look-alikes (shaft harmonics, mains harmonics).
+    pub masked: Vec<bool>,
 }
 
-/// Median of the bins within `window_hz / 2` of `hz`, leaving out those within
-/// `exclude_hz` of `hz` (the line being judged). `None` when no bin is left.
-pub fn local_noise_floor(
-    spectrum: &Spectrum,
-    hz: f64,
-    window_hz: f64,
-    exclude_hz: f64,
-) -> Result<Option<f64>, DspError> {
-    half_width_bins(spectrum, window_hz)?;
-    let exclude = exclude_hz.max(0.0);
-    let mut near: Vec<f64> = spectrum
-        .bins_in(hz - window_hz / 2.0, hz + window_hz / 2.0)
-        .filter(|&k| (spectrum.frequency(k) - hz).abs() > exclude)
-        .map(|k| spectrum.values[k])
-        .collect();
-    Ok(median(&mut near))
-}
+impl NormalizedSpectrum {
+    /// Normalise `spectrum` (amplitudes, uniform axis from 0 Hz) up to `max_hz`, the floor
+    /// window being `floor_halfwidth_hz` either side (at least 20 bins), excluding
+    /// `exclude_bins` + 3 bins around the tested bin and every masked bin.
+    pub fn new(
+        spectrum: &Spectrum,
+        max_hz: f64,
+        floor_halfwidth_hz: f64,
+        exclude_bins: usize,
+        masked: Vec<bool>,
+    ) -> NormalizedSpectrum {
+        let n = spectrum.values.len();
+        let step = spectrum.step_hz;
+        let power: Vec<f64> = spectrum.values.iter().map(|a| a * a).collect();
+        let last = ((max_hz / step).ceil() as usize).min(n.saturating_sub(1));
+        let half = ((floor_halfwidth_hz / step).round() as usize).max(FLOOR_MIN_BINS);
+        let guard = exclude_bins + FLOOR_GUARD_BINS;
+        let mut z = vec![0.0; n];
+        let mut floor_amplitude = vec![0.0; n];
+        let mut window: Vec<f64> = Vec::with_capacity(2 * half);
+        let is_masked = |i: usize| masked.get(i).copied().unwrap_or(false);
+        for i in 1..=last {
+            window.clear();
+            let lo = i.saturating_sub(half).max(1);
+            let hi = (i + half).min(n.saturating_sub(1));
+            window.extend(
+                (lo..=hi)
+                    .filter(|&j| j.abs_diff(i) > guard && !is_masked(j))
+                    .filter_map(|j| power.get(j).copied()),
+            );
+            if window.len() < FLOOR_MIN_BINS {
+                continue;
+            }
+            let mid = window.len() / 2;
+            let (_, median, _) = window.select_nth_unstable_by(mid, f64::total_cmp);
+            let mean = *median / std::f64::consts::LN_2;
+            if mean > 0.0 && mean.is_finite() {
+                floor_amplitude[i] = mean.sqrt();
+                if !is_masked(i) {
+                    z[i] = power[i] / mean;
+                }
+            }
+        }
+        NormalizedSpectrum {
+            step_hz: step,
+            z,
+            floor_amplitude,
+            masked,
+        }
+    }
 
-fn half_width_bins(spectrum: &Spectrum, window_hz: f64) -> Result<usize, DspError> {
-    if !(window_hz.is_finite() && window_hz > 0.0) {
-        return Err(DspError::BadWidth(window_hz));
+    /// The largest ratio in the bins `centre - half ..= centre + half` (unmasked only):
+    /// (bin, ratio), or `None` when the window holds no usable bin.
+    pub fn window_max(&self, centre_hz: f64, half: usize) -> Option<(usize, f64)> {
+        let c = (centre_hz / self.step_hz).round();
+        if !(c.is_finite() && c >= 1.0) {
+            return None;
+        }
+        let c = c as usize;
+        let lo = c.saturating_sub(half).max(1);
+        let hi = (c + half).min(self.z.len().saturating_sub(1));
+        (lo..=hi)
+            .filter(|&i| !self.masked.get(i).copied().unwrap_or(false))
+            .map(|i| (i, self.z.get(i).copied().unwrap_or(0.0)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
     }
-    if !(spectrum.step_hz.is_finite() && spectrum.step_hz > 0.0) {
-        return Err(DspError::BadWidth(spectrum.step_hz));
-    }
-    let bins = (window_hz / 2.0 / spectrum.step_hz).round();
-    Ok(bins.min(spectrum.values.len() as f64) as usize)
-}
-
-/// Median (mean of the two middle values for an even count); reorders `values`.
-fn median(values: &mut [f64]) -> Option<f64> {
-    let n = values.len();
-    if n == 0 {
-        return None;
-    }
-    let (_, upper, _) = values.select_nth_unstable_by(n / 2, f64::total_cmp);
-    let upper = *upper;
-    if n % 2 == 1 {
-        return Some(upper);
-    }
-    let lower = values[..n / 2].iter().copied().fold(f64::MIN, f64::max);
-    Some(0.5 * (lower + upper))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn spectrum(values: Vec<f64>) -> Spectrum {
-        Spectrum {
+    #[test]
+    fn a_line_stands_out_of_its_own_floor() {
+        // Flat floor of power 1 (amplitude 1) with a line of power 100 at bin 200.
+        let mut values = vec![1.0; 1000];
+        values[200] = 10.0;
+        let s = Spectrum {
             start_hz: 0.0,
             step_hz: 0.5,
             values,
-        }
-    }
-
-    #[test]
-    fn floor_ignores_lines_and_follows_the_slope() {
-        // sloping floor 1 + 0.01 k with a line of 100 every 40 bins
-        let v: Vec<f64> = (0..400)
-            .map(|k| 1.0 + 0.01 * k as f64 + if k % 40 == 20 { 100.0 } else { 0.0 })
-            .collect();
-        let s = spectrum(v);
-        let f = noise_floor(&s, 10.0).unwrap(); // 21 bins
-        for k in [20, 100, 220, 380] {
-            let truth = 1.0 + 0.01 * k as f64;
-            assert!((f.values[k] - truth).abs() < 0.02, "{k}: {}", f.values[k]);
-        }
-        assert_eq!(f.values.len(), 400);
-    }
-
-    #[test]
-    fn local_floor_excludes_the_line() {
-        let mut v = vec![2.0; 100];
-        v[50] = 40.0;
-        v[51] = 30.0;
-        v[49] = 30.0;
-        let s = spectrum(v);
-        let floor = local_noise_floor(&s, 25.0, 10.0, 0.6).unwrap().unwrap();
-        assert_eq!(floor, 2.0);
-        assert_eq!(local_noise_floor(&s, 500.0, 2.0, 0.0).unwrap(), None);
-        assert!(noise_floor(&s, 0.0).is_err());
-    }
-
-    #[test]
-    fn median_of_even_and_odd_counts() {
-        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
-        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), Some(2.5));
-        assert_eq!(median(&mut []), None);
+        };
+        let ns = NormalizedSpectrum::new(&s, 400.0, 10.0, 1, vec![false; 1000]);
+        let (bin, z) = ns.window_max(100.0, 1).unwrap();
+        assert_eq!(bin, 200);
+        assert!((z - 100.0 * std::f64::consts::LN_2).abs() < 1e-9, "{z}");
+        assert!((ns.z[300] - std::f64::consts::LN_2).abs() < 1e-9);
     }
 }

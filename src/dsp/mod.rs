@@ -22,7 +22,7 @@ pub use envelope::{
     analytic_bandpass, analytic_signal, envelope_spectrum, spectrum_of_envelope, squared_envelope,
 };
 pub use filter::{bandpass, BandMask};
-pub use floor::{local_noise_floor, noise_floor};
+pub use floor::NormalizedSpectrum;
 pub use kurtogram::{
     default_max_level, kurtogram, max_level_for, BandSelection, Kurtogram, KurtogramCell,
 };
