@@ -12,7 +12,7 @@
 
 use bearing_monitor::bearing::{Catalog, FaultOrders};
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Diagnosis, Fault, Level, Unit};
-use bearing_monitor::dsp::synthetic::{tone, white_noise};
+use bearing_monitor::dsp::synthetic::{tone, white_noise, ImpulseTrain};
 use std::f64::consts::TAU;
 
 const FS: f64 = 12_000.0;
@@ -23,30 +23,18 @@ fn power(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64
 }
 
-/// Impulses at `rate_hz` (exact, not rounded to samples, each displaced by a Gaussian
-/// jitter of 0.5 % of the period: ball slip) ringing a 3 kHz resonance (damping 0.05).
-/// `dsp::synthetic::impulse_train_resonance` rounds impulse times to samples, which
-/// leaves periodic timing patterns (spurious envelope lines); real faults jitter.
+/// Impulses at `rate_hz` with a 0.5 % jitter of the period (ball slip) ringing a
+/// 3 kHz resonance (damping 0.05).
 fn jittered_impulses(rate_hz: f64, seed: u64) -> Vec<f64> {
-    let (fr, zeta): (f64, f64) = (3_000.0, 0.05);
-    let w = TAU * fr;
-    let wd = w * (1.0 - zeta * zeta).sqrt();
-    let ring = (13.8 / (zeta * w) * FS) as usize;
-    let jitter = white_noise(
-        (N as f64 / FS * rate_hz) as usize + 2,
-        0.005 / rate_hz,
+    ImpulseTrain {
+        rate_hz,
+        resonance_hz: 3_000.0,
+        damping: 0.05,
+        amplitude: 1.0,
+        jitter: 0.005,
         seed,
-    );
-    let mut out = vec![0.0; N];
-    for (k, dj) in jitter.iter().enumerate() {
-        let tk = (k as f64 / rate_hz + dj).max(0.0);
-        let i0 = (tk * FS).ceil() as usize;
-        for (i, v) in out.iter_mut().enumerate().skip(i0).take(ring) {
-            let t = i as f64 / FS - tk;
-            *v += (-zeta * w * t).exp() * (wd * t).sin();
-        }
     }
-    out
+    .samples(N, FS)
 }
 
 /// Jittered impulses at `rate_hz`, amplitude-modulated at `mod_hz` with depth `depth`,
