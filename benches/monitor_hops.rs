@@ -64,7 +64,7 @@ fn main() -> anyhow::Result<()> {
         for c in chans.iter_mut() {
             let t = Instant::now();
             if c.push(
-                t,
+                Some(t),
                 stamp,
                 fs,
                 b,

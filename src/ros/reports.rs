@@ -74,6 +74,15 @@ impl FaultSeverity {
     }
 }
 
+/// One FaultSeverity as one line of JSON: the serde form of the generated message struct
+/// (field names and order of msg/FaultSeverity.msg). The single formatter of reports for
+/// `bearing replay --json` and the live monitor's `--json` output.
+pub fn fault_severity_json(m: &FaultSeverity) -> String {
+    // serialising a plain struct of numbers, strings and vectors cannot fail; non-finite
+    // floats become `null`
+    serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,5 +127,25 @@ mod tests {
             (FaultSeverity::OK, "none", false)
         );
         assert_eq!(m.expected_line_names.len(), m.measured_line_amplitude.len());
+    }
+
+    #[test]
+    fn fault_severity_json_is_one_line_in_msg_field_order() {
+        let mut m = FaultSeverity {
+            fault: "inner_race".into(),
+            bpfi_hz: f64::NAN,
+            ..FaultSeverity::default()
+        };
+        m.header.frame_id = "DE".into();
+        m.header.stamp.sec = 12;
+        let line = fault_severity_json(&m);
+        assert!(!line.contains('\n'), "{line}");
+        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["fault"], "inner_race");
+        assert_eq!(v["header"]["stamp"]["sec"], 12);
+        assert!(v["bpfi_hz"].is_null());
+        let header_at = line.find("\"header\"").unwrap();
+        let fault_at = line.find("\"fault\"").unwrap();
+        assert!(header_at < fault_at);
     }
 }

@@ -100,11 +100,12 @@ impl Channel {
     }
 
     /// Appends a batch (samples in m/s^2, first at `stamp_s`); when a hop is due, runs
-    /// the diagnosis at `rpm` and returns the messages to publish.
+    /// the diagnosis at `rpm` and returns the messages to publish. `arrived` (wall-clock
+    /// arrival of the batch) feeds the hop-latency figures; `None` records none (replay).
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
-        arrived: Instant,
+        arrived: Option<Instant>,
         stamp_s: f64,
         rate_hz: f64,
         samples: &[f64],
@@ -163,10 +164,12 @@ impl Channel {
         } else {
             Vec::new()
         };
-        self.latencies_ms
-            .push(arrived.elapsed().as_secs_f64() * 1e3);
-        if self.latencies_ms.len() > 10_000 {
-            self.latencies_ms.drain(..5_000);
+        if let Some(arrived) = arrived {
+            self.latencies_ms
+                .push(arrived.elapsed().as_secs_f64() * 1e3);
+            if self.latencies_ms.len() > 10_000 {
+                self.latencies_ms.drain(..5_000);
+            }
         }
         Some(HopOutput { severity, spectra })
     }

@@ -60,11 +60,12 @@ struct CacheState {
     failed: HashSet<(String, OperatingBin)>,
 }
 
-/// The cache and its worker thread.
+/// The cache and its worker thread (or none: [`ExpectationCache::blocking`]).
 #[derive(Clone)]
 pub struct ExpectationCache {
     state: Arc<Mutex<CacheState>>,
-    requests: Sender<Request>,
+    /// `None`: predictions are computed in the caller, so results do not depend on timing.
+    requests: Option<Sender<Request>>,
 }
 
 impl ExpectationCache {
@@ -94,7 +95,19 @@ impl ExpectationCache {
                 }
             })
             .ok();
-        ExpectationCache { state, requests }
+        ExpectationCache {
+            state,
+            requests: Some(requests),
+        }
+    }
+
+    /// A cache without a worker: a missing bin is predicted at once, in the caller
+    /// (offline replay: deterministic, every hop sees the model's curve).
+    pub fn blocking() -> ExpectationCache {
+        ExpectationCache {
+            state: Arc::new(Mutex::new(CacheState::default())),
+            requests: None,
+        }
     }
 
     /// The expectation for this bin if ready; otherwise queues its computation (once)
@@ -115,8 +128,21 @@ impl ExpectationCache {
         }
         if bin.speed > 0 && !s.pending.contains(&key) && !s.failed.contains(&key) {
             let (rpm, load_n) = bin.centre(rpm_step, load_step);
+            let Some(requests) = &self.requests else {
+                return match predict(bearing, rpm, load_n, sample_rate_hz) {
+                    Ok(e) => {
+                        s.ready.insert(key, e.clone());
+                        Some(e)
+                    }
+                    Err(e) => {
+                        eprintln!("warning: no model prediction at {rpm} r/min: {e}");
+                        s.failed.insert(key);
+                        None
+                    }
+                };
+            };
             s.pending.insert(key);
-            let _ = self.requests.send(Request {
+            let _ = requests.send(Request {
                 bin,
                 bearing: bearing.clone(),
                 rpm,

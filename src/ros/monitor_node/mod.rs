@@ -5,11 +5,11 @@
 //! and remapping work. Parameters: see [`params`] and params/monitor.yaml.
 
 pub mod analysis;
+pub mod core;
 pub mod expectations;
 pub mod params;
 
 use std::cell::RefCell;
-use std::collections::BTreeMap;
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -18,34 +18,27 @@ use anyhow::Context as _;
 use futures::StreamExt as _;
 use ros2_client::{Node, ParameterValue};
 
-use crate::bearing::Bearing;
-use crate::monitor::{vibration_scale, Freshness};
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::sensor_msgs::Imu;
-use crate::ros::messages::std_msgs::{Float64, Header};
+use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
     DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
 };
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
 
-use analysis::Channel;
+use self::core::MonitorCore;
 use expectations::ExpectationCache;
-use params::{declared, resolve_bearing, validate, MonitorSettings};
+use params::{declared, validate, MonitorSettings};
 
+/// The live node's state: the core, the parameter values the services set, and the
+/// node's clock.
 struct State {
     settings: Arc<Mutex<MonitorSettings>>,
-    applied: MonitorSettings,
-    channels: BTreeMap<String, Channel>,
-    rpm: Option<f64>,
-    speed: Freshness,
-    vibration: Freshness,
+    core: MonitorCore,
     started: Instant,
-    cache: ExpectationCache,
-    bearing: Bearing,
-    imu: crate::monitor::ImuBatcher,
 }
 
 impl State {
@@ -53,82 +46,11 @@ impl State {
         self.started.elapsed().as_secs_f64()
     }
 
-    /// Picks up parameter sets: a new window/hop restarts the windows.
+    /// Picks up parameter sets.
     fn refresh(&mut self) {
-        let current = match self.settings.lock() {
-            Ok(s) => s.clone(),
-            Err(_) => return,
-        };
-        if current == self.applied {
-            return;
+        if let Ok(s) = self.settings.lock() {
+            self.core.apply_settings(&s);
         }
-        if current.window_s != self.applied.window_s || current.hop_s != self.applied.hop_s {
-            for c in self.channels.values_mut() {
-                *c = Channel::new(&c.frame_id, &current);
-            }
-        }
-        if current.bearing != self.applied.bearing
-            || current.bearing_geometry != self.applied.bearing_geometry
-        {
-            match resolve_bearing(&current.bearing, &current.bearing_geometry) {
-                Ok(b) => self.bearing = b,
-                Err(e) => eprintln!("warning: bearing not changed: {e}"),
-            }
-        }
-        self.applied = current;
-    }
-
-    fn on_batch(
-        &mut self,
-        frame: &str,
-        stamp_s: f64,
-        rate: f64,
-        samples: &[f64],
-    ) -> Option<analysis::HopOutput> {
-        let arrived = Instant::now();
-        self.refresh();
-        let now = self.now_s();
-        self.vibration.arrived(now);
-        let settings = self.applied.clone();
-        let channel = self
-            .channels
-            .entry(frame.to_string())
-            .or_insert_with(|| Channel::new(frame, &settings));
-        channel.push(
-            arrived,
-            stamp_s,
-            rate,
-            samples,
-            self.rpm,
-            &self.bearing,
-            &settings,
-            &self.cache,
-        )
-    }
-
-    fn diagnostics(&mut self, node_name: &str, stamp: ros2_client::ROSTime) -> DiagnosticArray {
-        self.refresh();
-        let now = self.now_s();
-        let timeout = self.applied.stale_timeout_s;
-        let stale = match (
-            self.vibration.is_stale(now, timeout),
-            self.speed.is_stale(now, timeout),
-        ) {
-            (true, true) => Some("no vibration and no shaft speed"),
-            (true, false) => Some("no vibration"),
-            (false, true) => Some("no shaft speed"),
-            (false, false) => None,
-        };
-        let name = format!("{node_name}: {}", self.bearing.id);
-        let mut status: Vec<_> = self
-            .channels
-            .values()
-            .map(|c| c.status(&name, stale))
-            .collect();
-        if status.is_empty() {
-            status.push(Channel::new("", &self.applied).status(&name, stale));
-        }
-        DiagnosticArray::new(Header::new(stamp, ""), status)
     }
 }
 
@@ -144,7 +66,7 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
     for (name, value) in &setup.parameters {
         start.apply(name, value);
     }
-    let bearing = resolve_bearing(&start.bearing, &start.bearing_geometry)
+    let core = MonitorCore::new(start.clone(), ExpectationCache::start())
         .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     let settings = Arc::new(Mutex::new(start.clone()));
     let on_set = {
@@ -178,15 +100,8 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
 
     let state = Rc::new(RefCell::new(State {
         settings,
-        applied: start.clone(),
-        channels: BTreeMap::new(),
-        rpm: None,
-        speed: Freshness::default(),
-        vibration: Freshness::default(),
+        core,
         started: Instant::now(),
-        cache: ExpectationCache::start(),
-        bearing,
-        imu: Default::default(),
     }));
     let speed_name = setup.topic_name(ros, "shaft_speed")?;
     let (mut imu_sub, mut vib_sub, mut f64_sub, mut speed_sub) = (None, None, None, None);
@@ -236,15 +151,13 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         executor
             .spawn(sub.async_stream().for_each(move |r| {
                 if let Ok((m, _)) = r {
+                    let arrived = Instant::now();
                     let mut s = state.borrow_mut();
-                    let a = &m.linear_acceleration;
-                    let value = s.applied.imu_axis.pick((a.x, a.y, a.z));
-                    let n = s.applied.imu_batch_size;
-                    if let Some(b) = s.imu.push(m.header.stamp.to_seconds(), value, n) {
-                        let out = s.on_batch(&m.header.frame_id, b.stamp_s, b.rate_hz, &b.samples);
-                        drop(s);
-                        publish_hop(out);
-                    }
+                    s.refresh();
+                    let now = s.now_s();
+                    let out = s.core.on_imu(&m, now, Some(arrived));
+                    drop(s);
+                    publish_hop(out);
                 }
                 futures::future::ready(())
             }))
@@ -256,22 +169,15 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         executor
             .spawn(sub.async_stream().for_each(move |r| {
                 match r {
-                    Ok((m, _)) => match vibration_scale(&m.unit) {
-                        Ok(k) => {
-                            let samples: Vec<f64> =
-                                m.samples.iter().map(|&x| f64::from(x) * k).collect();
-                            if samples.iter().all(|x| x.is_finite()) {
-                                let out = state.borrow_mut().on_batch(
-                                    &m.header.frame_id,
-                                    m.header.stamp.to_seconds(),
-                                    m.sample_rate,
-                                    &samples,
-                                );
-                                publish_hop(out);
-                            }
-                        }
-                        Err(e) => eprintln!("warning: batch dropped: {e}"),
-                    },
+                    Ok((m, _)) => {
+                        let arrived = Instant::now();
+                        let mut s = state.borrow_mut();
+                        s.refresh();
+                        let now = s.now_s();
+                        let out = s.core.on_vibration(&m, now, Some(arrived));
+                        drop(s);
+                        publish_hop(out);
+                    }
                     Err(e) => eprintln!("warning: bad VibrationBatch: {e:?}"),
                 }
                 futures::future::ready(())
@@ -287,14 +193,8 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
                 if let Ok((m, _)) = r {
                     let mut s = state.borrow_mut();
                     s.refresh();
-                    match s.applied.speed_unit.to_rpm(m.data) {
-                        Ok(rpm) => {
-                            s.rpm = Some(rpm);
-                            let now = s.now_s();
-                            s.speed.arrived(now);
-                        }
-                        Err(e) => eprintln!("warning: speed dropped: {e}"),
-                    }
+                    let now = s.now_s();
+                    s.core.on_speed_f64(&m, now);
                 }
                 futures::future::ready(())
             }))
@@ -305,12 +205,9 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         executor
             .spawn(sub.async_stream().for_each(move |r| {
                 if let Ok((m, _)) = r {
-                    if m.rpm.is_finite() && m.rpm >= 0.0 {
-                        let mut s = state.borrow_mut();
-                        s.rpm = Some(m.rpm);
-                        let now = s.now_s();
-                        s.speed.arrived(now);
-                    }
+                    let mut s = state.borrow_mut();
+                    let now = s.now_s();
+                    s.core.on_shaft_speed(&m, now);
                 }
                 futures::future::ready(())
             }))
@@ -325,11 +222,16 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
     let node_name = setup.name.clone();
     let diagnostics_loop = async {
         loop {
-            let array = state.borrow_mut().diagnostics(&node_name, node.time_now());
+            let array = {
+                let mut s = state.borrow_mut();
+                s.refresh();
+                let now = s.now_s();
+                s.core.diagnostics(&node_name, node.time_now().into(), now)
+            };
             if let Err(e) = diagnostics_pub.publish(array) {
                 eprintln!("warning: DiagnosticArray not sent: {e:?}");
             }
-            let rate = state.borrow().applied.diagnostics_rate_hz;
+            let rate = state.borrow().core.settings().diagnostics_rate_hz;
             smol::Timer::after(Duration::from_secs_f64(1.0 / rate.max(1e-3))).await;
         }
     };

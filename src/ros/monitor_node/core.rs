@@ -1,0 +1,261 @@
+//! The monitor's logic without DDS: [`MonitorCore`] takes the input messages and an
+//! explicit time `now_s`, and returns the messages to publish. The live node drives it
+//! from its subscriptions (time: wall clock or `/clock`), the offline bag replay from a
+//! bag in stamp order, and tests directly; all run the same code.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use crate::bearing::Bearing;
+use crate::monitor::{vibration_scale, Freshness, ImuBatcher};
+use crate::ros::messages::builtin_interfaces::Time;
+use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
+use crate::ros::messages::sensor_msgs::Imu;
+use crate::ros::messages::std_msgs::{Float64, Header};
+use crate::ros::messages::{ShaftSpeed, VibrationBatch};
+
+use super::analysis::{Channel, HopOutput};
+use super::expectations::ExpectationCache;
+use super::params::{resolve_bearing, MonitorSettings};
+
+/// The monitor's state: a rolling window per channel, the latest shaft speed, input
+/// freshness, the bearing and the model-expectation cache.
+pub struct MonitorCore {
+    applied: MonitorSettings,
+    channels: BTreeMap<String, Channel>,
+    rpm: Option<f64>,
+    speed: Freshness,
+    vibration: Freshness,
+    cache: ExpectationCache,
+    bearing: Bearing,
+    imu: ImuBatcher,
+}
+
+impl MonitorCore {
+    /// A monitor with `settings` (their bearing must resolve) and the expectation `cache`
+    /// ([`ExpectationCache::start`] live, [`ExpectationCache::blocking`] for replay).
+    pub fn new(settings: MonitorSettings, cache: ExpectationCache) -> Result<Self, String> {
+        let bearing = resolve_bearing(&settings.bearing, &settings.bearing_geometry)?;
+        Ok(MonitorCore {
+            applied: settings,
+            channels: BTreeMap::new(),
+            rpm: None,
+            speed: Freshness::default(),
+            vibration: Freshness::default(),
+            cache,
+            bearing,
+            imu: ImuBatcher::default(),
+        })
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &MonitorSettings {
+        &self.applied
+    }
+
+    /// The monitored bearing.
+    pub fn bearing(&self) -> &Bearing {
+        &self.bearing
+    }
+
+    /// Takes new settings (a parameter set): a new window/hop restarts the windows, a
+    /// new bearing that does not resolve is refused with a warning.
+    pub fn apply_settings(&mut self, current: &MonitorSettings) {
+        if *current == self.applied {
+            return;
+        }
+        if current.window_s != self.applied.window_s || current.hop_s != self.applied.hop_s {
+            for c in self.channels.values_mut() {
+                *c = Channel::new(&c.frame_id, current);
+            }
+        }
+        if current.bearing != self.applied.bearing
+            || current.bearing_geometry != self.applied.bearing_geometry
+        {
+            match resolve_bearing(&current.bearing, &current.bearing_geometry) {
+                Ok(b) => self.bearing = b,
+                Err(e) => eprintln!("warning: bearing not changed: {e}"),
+            }
+        }
+        self.applied = current.clone();
+    }
+
+    /// A VibrationBatch arrived at `now_s`; `arrived` (the wall-clock arrival, when the
+    /// hop latency is to be measured) is only used for the latency figures.
+    pub fn on_vibration(
+        &mut self,
+        m: &VibrationBatch,
+        now_s: f64,
+        arrived: Option<Instant>,
+    ) -> Option<HopOutput> {
+        let k = match vibration_scale(&m.unit) {
+            Ok(k) => k,
+            Err(e) => {
+                eprintln!("warning: batch dropped: {e}");
+                return None;
+            }
+        };
+        let samples: Vec<f64> = m.samples.iter().map(|&x| f64::from(x) * k).collect();
+        if !samples.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        self.on_samples(
+            &m.header.frame_id,
+            m.header.stamp.to_seconds(),
+            m.sample_rate,
+            &samples,
+            now_s,
+            arrived,
+        )
+    }
+
+    /// An Imu sample arrived at `now_s`: batched to `imu_batch_size`, then analysed.
+    pub fn on_imu(&mut self, m: &Imu, now_s: f64, arrived: Option<Instant>) -> Option<HopOutput> {
+        let a = &m.linear_acceleration;
+        let value = self.applied.imu_axis.pick((a.x, a.y, a.z));
+        let n = self.applied.imu_batch_size;
+        let b = self.imu.push(m.header.stamp.to_seconds(), value, n)?;
+        self.on_samples(
+            &m.header.frame_id,
+            b.stamp_s,
+            b.rate_hz,
+            &b.samples,
+            now_s,
+            arrived,
+        )
+    }
+
+    /// A ShaftSpeed arrived at `now_s` (negative or non-finite speeds are ignored).
+    pub fn on_shaft_speed(&mut self, m: &ShaftSpeed, now_s: f64) {
+        if m.rpm.is_finite() && m.rpm >= 0.0 {
+            self.rpm = Some(m.rpm);
+            self.speed.arrived(now_s);
+        }
+    }
+
+    /// A Float64 speed in `speed_unit` arrived at `now_s`.
+    pub fn on_speed_f64(&mut self, m: &Float64, now_s: f64) {
+        match self.applied.speed_unit.to_rpm(m.data) {
+            Ok(rpm) => {
+                self.rpm = Some(rpm);
+                self.speed.arrived(now_s);
+            }
+            Err(e) => eprintln!("warning: speed dropped: {e}"),
+        }
+    }
+
+    fn on_samples(
+        &mut self,
+        frame: &str,
+        stamp_s: f64,
+        rate: f64,
+        samples: &[f64],
+        now_s: f64,
+        arrived: Option<Instant>,
+    ) -> Option<HopOutput> {
+        self.vibration.arrived(now_s);
+        let settings = &self.applied;
+        let channel = self
+            .channels
+            .entry(frame.to_string())
+            .or_insert_with(|| Channel::new(frame, settings));
+        channel.push(
+            arrived,
+            stamp_s,
+            rate,
+            samples,
+            self.rpm,
+            &self.bearing,
+            settings,
+            &self.cache,
+        )
+    }
+
+    /// The /diagnostics array at `now_s`, stamped `stamp`: one status per channel,
+    /// STALE when an input is older than `stale_timeout_s`.
+    pub fn diagnostics(&self, node_name: &str, stamp: Time, now_s: f64) -> DiagnosticArray {
+        let timeout = self.applied.stale_timeout_s;
+        let stale = match (
+            self.vibration.is_stale(now_s, timeout),
+            self.speed.is_stale(now_s, timeout),
+        ) {
+            (true, true) => Some("no vibration and no shaft speed"),
+            (true, false) => Some("no vibration"),
+            (false, true) => Some("no shaft speed"),
+            (false, false) => None,
+        };
+        let name = format!("{node_name}: {}", self.bearing.id);
+        let mut status: Vec<_> = self
+            .channels
+            .values()
+            .map(|c| c.status(&name, stale))
+            .collect();
+        if status.is_empty() {
+            status.push(Channel::new("", &self.applied).status(&name, stale));
+        }
+        DiagnosticArray::new(Header::new(stamp, ""), status)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
+
+    fn batch(k: usize, n: usize, fs: f64) -> VibrationBatch {
+        let samples = (0..n)
+            .map(|i| {
+                let t = (k * n + i) as f64 / fs;
+                (0.01 * (2.0 * std::f64::consts::PI * 157.0 * t).sin()) as f32
+            })
+            .collect();
+        VibrationBatch {
+            header: Header::new(
+                Time::from_nanos(((k * n) as f64 / fs * 1e9).round() as i64),
+                "DE",
+            ),
+            sample_rate: fs,
+            unit: "g".into(),
+            samples,
+        }
+    }
+
+    #[test]
+    fn hops_are_stamped_in_data_time_and_staleness_follows_now() {
+        let settings = MonitorSettings {
+            use_model: false,
+            ..MonitorSettings::default()
+        };
+        let mut core = MonitorCore::new(settings, ExpectationCache::blocking()).unwrap();
+        let (fs, n) = (12_000.0, 1_000);
+        let speed = ShaftSpeed {
+            header: Header::default(),
+            rpm: 1797.0,
+        };
+        core.on_shaft_speed(&speed, 100.0);
+        let mut reports = Vec::new();
+        for k in 0..24 {
+            if let Some(out) = core.on_vibration(&batch(k, n, fs), 100.0 + k as f64 / 12.0, None) {
+                reports.push(out.severity);
+            }
+        }
+        // 2 s of data, 1 s window, 0.5 s hop: hops ending at 1.0, 1.5 and 2.0 s
+        let ends: Vec<f64> = reports
+            .iter()
+            .map(|r| r.header.stamp.to_seconds())
+            .collect();
+        assert_eq!(ends.len(), 3, "{ends:?}");
+        assert!(
+            (ends[0] - 1.0).abs() < 1e-3 && (ends[2] - 2.0).abs() < 1e-3,
+            "{ends:?}"
+        );
+        assert!(reports.iter().all(|r| r.shaft_rpm == 1797.0));
+        let fresh = core.diagnostics("m", Time::default(), 102.0);
+        assert_ne!(fresh.status[0].level, DiagnosticStatus::STALE);
+        let stale = core.diagnostics("m", Time::default(), 110.0);
+        assert_eq!(stale.status[0].level, DiagnosticStatus::STALE);
+        assert!(stale.status[0]
+            .message
+            .contains("no vibration and no shaft speed"));
+    }
+}
