@@ -126,9 +126,7 @@ fn run() -> anyhow::Result<()> {
     let domain_id = domain_id_from(std::env::var("ROS_DOMAIN_ID").ok().as_deref())?;
     let declared = declared();
     let setup = NodeSetup::resolve("ros_probe", &ros, domain_id, &declared, &validate)?;
-    for name in &setup.ignored_overrides {
-        eprintln!("warning: parameter override `{name}` ignored: not declared by this node");
-    }
+    setup.warn_ignored_overrides();
 
     let settings = Arc::new(Mutex::new(Settings {
         channel: String::new(),

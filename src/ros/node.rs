@@ -103,6 +103,16 @@ pub struct NodeSetup {
 }
 
 impl NodeSetup {
+    /// Prints one warning line per ignored override (stderr), naming the node.
+    pub fn warn_ignored_overrides(&self) {
+        for name in &self.ignored_overrides {
+            eprintln!(
+                "warning: parameter override `{name}` ignored: not declared by {}",
+                self.name
+            );
+        }
+    }
+
     /// Resolves the node: `default_name` unless `-r __node:=`, root namespace unless
     /// `-r __ns:=`, `domain_id` (see [`domain_id_from`]), and the start value of each
     /// `declared` parameter. Every start value is checked by `validator`.

@@ -59,9 +59,7 @@ impl State {
 pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
-    for name in &setup.ignored_overrides {
-        eprintln!("warning: parameter override `{name}` ignored: not declared by bearing_monitor");
-    }
+    setup.warn_ignored_overrides();
     let mut start = MonitorSettings::default();
     for (name, value) in &setup.parameters {
         start.apply(name, value);

@@ -40,9 +40,7 @@ pub fn model_config(s: &SimSettings) -> ModelConfig {
 pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()> {
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_sim", ros, domain_id, &declared, &validate)?;
-    for name in &setup.ignored_overrides {
-        eprintln!("warning: parameter override `{name}` ignored: not declared by bearing_sim");
-    }
+    setup.warn_ignored_overrides();
     let mut start = SimSettings::default();
     for (n, v) in &setup.parameters {
         start.apply(n, v);
