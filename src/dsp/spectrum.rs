@@ -80,6 +80,15 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
+    /// A spectrum whose axis starts at 0 Hz with bins `step_hz` apart.
+    pub fn from_zero(step_hz: f64, values: Vec<f64>) -> Spectrum {
+        Spectrum {
+            start_hz: 0.0,
+            step_hz,
+            values,
+        }
+    }
+
     /// Frequency of bin `i` [Hz].
     pub fn frequency(&self, i: usize) -> f64 {
         self.start_hz + self.step_hz * i as f64
@@ -132,16 +141,19 @@ pub(crate) fn windowed_amplitude_spectrum(
     let values = bins[..keep]
         .iter()
         .enumerate()
-        .map(|(k, c)| {
-            let single = k == 0 || (n % 2 == 0 && k == n / 2);
-            c.norm() * if single { 1.0 } else { 2.0 } / gain
-        })
+        .map(|(k, c)| c.norm() * one_sided_factor(k, n) / gain)
         .collect();
-    Ok(Spectrum {
-        start_hz: 0.0,
-        step_hz: fs / n as f64,
-        values,
-    })
+    Ok(Spectrum::from_zero(fs / n as f64, values))
+}
+
+/// The factor that folds bin `k` of an `n`-point real FFT into a single-sided
+/// spectrum: 2, except for DC and (even `n`) Nyquist, which have no mirror image.
+pub(crate) fn one_sided_factor(k: usize, n: usize) -> f64 {
+    if k == 0 || (n % 2 == 0 && k == n / 2) {
+        1.0
+    } else {
+        2.0
+    }
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 //! units, peak) and [`welch_psd`] (one-sided power spectral density, units^2/Hz, whose
 //! integral over frequency is the signal variance).
 
+use super::spectrum::one_sided_factor;
 use super::{check_signal, fft, DspError, Spectrum, Window};
 
 /// How the averaged periodogram is scaled.
@@ -99,14 +100,11 @@ pub fn welch_scaled(
         WelchScaling::Amplitude => 1.0 / (table.sum * table.sum),
         WelchScaling::Psd => 1.0 / (fs * table.sum_sq),
     } / segments as f64;
-    let last = bins.len() - 1;
     let values = power
         .iter()
         .enumerate()
         .map(|(k, p)| {
-            // DC and (even n) Nyquist have no mirror image: not doubled.
-            let single = k == 0 || (n % 2 == 0 && k == last);
-            let one_sided = if single { 1.0 } else { 2.0 };
+            let one_sided = one_sided_factor(k, n);
             match scaling {
                 // amplitude: |X| * 2 / gain, i.e. sqrt(|X|^2 * 4 / gain^2)
                 WelchScaling::Amplitude => (p * scale_all * one_sided * one_sided).sqrt(),
@@ -114,11 +112,7 @@ pub fn welch_scaled(
             }
         })
         .collect();
-    Ok(Spectrum {
-        start_hz: 0.0,
-        step_hz: fs / n as f64,
-        values,
-    })
+    Ok(Spectrum::from_zero(fs / n as f64, values))
 }
 
 #[cfg(test)]
