@@ -36,13 +36,6 @@ impl DiagnosticSpectrum {
     }
 }
 
-/// `m` as one line of JSON: serde_json of the message struct, field names and order as
-/// in msg/FaultSeverity.msg (`header.stamp` as `{"sec", "nanosec"}`). The format of the
-/// monitor's `--json` output and of the offline replay. Non-finite numbers become `null`.
-pub fn fault_severity_json(m: &FaultSeverity) -> String {
-    serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
-}
-
 /// A one-line JSON summary of a published spectrum, wrapped as
 /// `{"spectrum_summary": {header, kind, start_hz, step_hz, bins, peak_hz, peak, line_names, line_hz}}`
 /// (the magnitudes themselves are left out; `peak` is the largest magnitude, at `peak_hz`).
@@ -104,6 +97,15 @@ impl FaultSeverity {
         self.expected_line_amplitude.push(expected_amplitude);
         self.measured_line_amplitude.push(measured_amplitude);
     }
+}
+
+/// One FaultSeverity as one line of JSON: the serde form of the generated message struct
+/// (field names and order of msg/FaultSeverity.msg). The single formatter of reports for
+/// `bearing replay --json` and the live monitor's `--json` output.
+pub fn fault_severity_json(m: &FaultSeverity) -> String {
+    // serialising a plain struct of numbers, strings and vectors cannot fail; non-finite
+    // floats become `null`
+    serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
 #[cfg(test)]
@@ -191,5 +193,25 @@ mod tests {
             (Some(1.5), Some(3.0))
         );
         assert_eq!(sum["line_names"][0], "BPFI");
+    }
+
+    #[test]
+    fn fault_severity_json_is_one_line_in_msg_field_order() {
+        let mut m = FaultSeverity {
+            fault: "inner_race".into(),
+            bpfi_hz: f64::NAN,
+            ..FaultSeverity::default()
+        };
+        m.header.frame_id = "DE".into();
+        m.header.stamp.sec = 12;
+        let line = fault_severity_json(&m);
+        assert!(!line.contains('\n'), "{line}");
+        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["fault"], "inner_race");
+        assert_eq!(v["header"]["stamp"]["sec"], 12);
+        assert!(v["bpfi_hz"].is_null());
+        let header_at = line.find("\"header\"").unwrap();
+        let fault_at = line.find("\"fault\"").unwrap();
+        assert!(header_at < fault_at);
     }
 }
