@@ -77,7 +77,12 @@ def main():
     if args.batch < 1:
         ap.error("--batch must be >= 1")
 
-    samples, rpm = load_cwru(args.mat)
+    try:
+        samples, rpm = load_cwru(args.mat)
+    except (OSError, ValueError, NotImplementedError) as e:
+        print(f"FAIL cannot read the recording {args.mat}: {e} "
+              "(the recordings are in ../shared/data; set BEARING_DATA_DIR)", file=sys.stderr)
+        return 2
     fs = args.sample_rate
     ns = args.ns.rstrip("/")
     rclpy.init()
