@@ -30,6 +30,7 @@ fi
 
 start=$(date +%s)
 rm -f "$STAMP"
+mkdir -p "$(dirname "$BUILD")"   # .cache/ may not exist when the venv lives elsewhere
 export PATH="$VENV/bin:$PATH"
 export AMENT_PREFIX_PATH="$VENV"
 export CMAKE_PREFIX_PATH="$VENV"
