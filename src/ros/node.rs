@@ -7,6 +7,7 @@
 //! it there are no parameter services and no graph events.
 
 use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
 
 use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, ParameterValue};
 
@@ -87,6 +88,24 @@ pub fn domain_id_from(value: Option<&str>) -> Result<u16, NodeSetupError> {
 /// A validator: `Err(reason)` refuses the value (the set service returns the reason).
 pub type ParameterValidator = dyn Fn(&str, &ParameterValue) -> Result<(), String> + Send + Sync;
 
+/// The typed settings of a node, filled from its parameters.
+pub trait NodeSettings: Default + Send + 'static {
+    /// Applies an accepted value (unknown names and types are ignored).
+    fn apply(&mut self, name: &str, value: &ParameterValue);
+}
+
+/// The `on_set` of [`NodeSetup::create_node`] that applies each accepted value to the
+/// settings the node shares with its parameter services.
+pub fn apply_to_shared<S: NodeSettings>(shared: &Arc<Mutex<S>>) -> Box<ParameterValidator> {
+    let shared = Arc::clone(shared);
+    Box::new(move |name: &str, value: &ParameterValue| {
+        if let Ok(mut s) = shared.lock() {
+            s.apply(name, value);
+        }
+        Ok(())
+    })
+}
+
 /// Everything needed to create the node, resolved from the command line and environment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodeSetup {
@@ -103,6 +122,15 @@ pub struct NodeSetup {
 }
 
 impl NodeSetup {
+    /// The start settings: the defaults with every start parameter applied.
+    pub fn start_settings<S: NodeSettings>(&self) -> S {
+        let mut settings = S::default();
+        for (name, value) in &self.parameters {
+            settings.apply(name, value);
+        }
+        settings
+    }
+
     /// Prints one warning line per ignored override (stderr), naming the node.
     pub fn warn_ignored_overrides(&self) {
         for name in &self.ignored_overrides {

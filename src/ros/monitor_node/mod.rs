@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use futures::StreamExt as _;
-use ros2_client::{Node, ParameterValue};
+use ros2_client::Node;
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
@@ -26,7 +26,7 @@ use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
     DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
 };
-use crate::ros::node::NodeSetup;
+use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 
 use self::core::MonitorCore;
@@ -60,23 +60,11 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
     setup.warn_ignored_overrides();
-    let mut start = MonitorSettings::default();
-    for (name, value) in &setup.parameters {
-        start.apply(name, value);
-    }
+    let start: MonitorSettings = setup.start_settings();
     let core = MonitorCore::new(start.clone(), ExpectationCache::start())
         .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     let settings = Arc::new(Mutex::new(start.clone()));
-    let on_set = {
-        let settings = Arc::clone(&settings);
-        Box::new(move |name: &str, value: &ParameterValue| {
-            if let Ok(mut s) = settings.lock() {
-                s.apply(name, value);
-            }
-            Ok(())
-        })
-    };
-    let (_context, mut node) = setup.create_node(Box::new(validate), on_set)?;
+    let (_context, mut node) = setup.create_node(Box::new(validate), apply_to_shared(&settings))?;
     let input_qos = if start.reliable {
         qos::reliable(qos::DEFAULT_DEPTH)
     } else {

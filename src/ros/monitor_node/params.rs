@@ -5,7 +5,7 @@ use ros2_client::ParameterValue;
 
 use crate::bearing::{Bearing, Catalog};
 use crate::monitor::{ImuAxis, SpeedUnit};
-use crate::ros::node::{catalog_bearing, positive};
+use crate::ros::node::{catalog_bearing, positive, NodeSettings};
 
 /// Vibration input types.
 pub const VIBRATION_INPUTS: [&str; 2] = ["vibration_batch", "imu"];
@@ -173,9 +173,8 @@ impl Default for MonitorSettings {
     }
 }
 
-impl MonitorSettings {
-    /// Applies an accepted value (unknown names and types are ignored).
-    pub fn apply(&mut self, name: &str, value: &ParameterValue) {
+impl NodeSettings for MonitorSettings {
+    fn apply(&mut self, name: &str, value: &ParameterValue) {
         use ParameterValue::{Boolean, Double, Integer, String as Str};
         match (name, value) {
             ("bearing", Str(s)) => self.bearing.clone_from(s),

@@ -18,7 +18,7 @@ use crate::ros::args::RosArgs;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
-use crate::ros::node::NodeSetup;
+use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 
 use params::{declared, validate, SimSettings, START_ONLY};
@@ -41,10 +41,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_sim", ros, domain_id, &declared, &validate)?;
     setup.warn_ignored_overrides();
-    let mut start = SimSettings::default();
-    for (n, v) in &setup.parameters {
-        start.apply(n, v);
-    }
+    let start: SimSettings = setup.start_settings();
     let bearing = Catalog::builtin().get(&start.bearing)?.clone();
     let mut sim =
         Simulation::new(&bearing, &model_config(&start)).context("model configuration")?;
@@ -59,16 +56,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             _ => Ok(()),
         }
     });
-    let on_set = {
-        let settings = Arc::clone(&settings);
-        Box::new(move |name: &str, value: &ParameterValue| {
-            if let Ok(mut s) = settings.lock() {
-                s.apply(name, value);
-            }
-            Ok(())
-        })
-    };
-    let (_context, mut node) = setup.create_node(validator, on_set)?;
+    let (_context, mut node) = setup.create_node(validator, apply_to_shared(&settings))?;
     let vib_topic = node.create_topic(
         &setup.topic_name(ros, "vibration")?,
         VibrationBatch::type_name(),

@@ -3,7 +3,7 @@
 use ros2_client::ParameterValue;
 
 use super::profile::SpeedProfile;
-use crate::ros::node::{catalog_bearing, range};
+use crate::ros::node::{catalog_bearing, range, NodeSettings};
 
 /// Every parameter with its default.
 pub fn declared() -> Vec<(&'static str, ParameterValue)> {
@@ -110,9 +110,8 @@ impl Default for SimSettings {
     }
 }
 
-impl SimSettings {
-    /// Applies an accepted value.
-    pub fn apply(&mut self, name: &str, value: &ParameterValue) {
+impl NodeSettings for SimSettings {
+    fn apply(&mut self, name: &str, value: &ParameterValue) {
         use ParameterValue::{Boolean, Double, Integer, String as Str};
         match (name, value) {
             ("bearing", Str(s)) => self.bearing.clone_from(s),
