@@ -42,5 +42,8 @@ demo_out=$(launch-scripts/demo.sh --debug --duration-s 12)
 echo "$demo_out" | tail -n 8
 echo "$demo_out" | grep -q "^summary: fault inner_race" || { echo "demo: no inner_race report" >&2; exit 1; }
 
+echo "== rosbag2 bags with rosbags (launch-scripts/test-bags.sh)"
+launch-scripts/test-bags.sh
+
 echo "== ROS 2 interop with a real rclpy (launch-scripts/test-ros.sh)"
 launch-scripts/test-ros.sh

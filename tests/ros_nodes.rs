@@ -10,6 +10,7 @@ use std::time::Duration;
 const SIM: &str = env!("CARGO_BIN_EXE_bearing_sim");
 const MONITOR: &str = env!("CARGO_BIN_EXE_bearing_monitor");
 const WATCH: &str = env!("CARGO_BIN_EXE_bearing_watch");
+const PLAY: &str = env!("CARGO_BIN_EXE_bearing_play");
 
 /// Killed when dropped (a failing assertion never leaves nodes behind).
 struct Node(Child);
@@ -271,5 +272,100 @@ fn stopped_simulator_turns_the_status_stale() {
         diag.last().and_then(|l| l.field("level")),
         Some("STALE"),
         "{diag:?}"
+    );
+}
+
+/// Bag time of the graph-replay test: far from the wall clock, so a stamp tells which
+/// clock made it.
+const BAG_START_S: f64 = 1_000_000.0;
+
+#[test]
+fn graph_replay_with_clock_runs_the_monitor_on_bag_time() {
+    require_netns();
+    let dir = std::env::temp_dir().join(format!("bearing-play-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let args = bearing_monitor::cli::bag::WriteArgs {
+        recording: None,
+        sim: true,
+        out: dir.clone(),
+        bearing: "SKF-6205".into(),
+        channel: None,
+        rpm: Some(1797.0),
+        fs: None,
+        batch: 2560,
+        frame_id: None,
+        speed_rate_hz: 10.0,
+        start_s: Some(BAG_START_S),
+        duration_s: 8.0,
+        defect_um: 5.0,
+        load_n: 50.0,
+        seed: 5,
+    };
+    bearing_monitor::cli::bag::write(&args).expect("simulated bag");
+    let _monitor = spawn(
+        MONITOR,
+        66,
+        &[
+            "--ros-args",
+            "--params-file",
+            "params/monitor.yaml",
+            "-r",
+            "__ns:=/test",
+            "-p",
+            "use_sim_time:=true",
+        ],
+    );
+    let bag = dir.display().to_string();
+    let _play = spawn(
+        PLAY,
+        66,
+        &[
+            &bag,
+            "--start-delay-s",
+            "3",
+            "--ros-args",
+            "-r",
+            "/vibration:=/test/vibration",
+            "-r",
+            "/shaft_speed:=/test/shaft_speed",
+        ],
+    );
+    let lines = watch(66, 16.0);
+    let _ = std::fs::remove_dir_all(&dir);
+    let sev = severities(&lines);
+    assert!(
+        sev.len() >= 5,
+        "too few fault reports from the played bag: {lines:?}"
+    );
+    let inner = sev
+        .iter()
+        .filter(|l| l.field("fault") == Some("inner_race"))
+        .count();
+    assert!(
+        2 * inner >= sev.len(),
+        "inner race in only {inner} of {}: {sev:?}",
+        sev.len()
+    );
+    // reports are stamped with the end of their window: bag time
+    for l in &sev {
+        let t = l.number("stamp").expect("stamp field");
+        assert!(
+            (BAG_START_S..BAG_START_S + 8.5).contains(&t),
+            "report stamp {t} not in bag time: {l:?}"
+        );
+    }
+    // /diagnostics in sim time: 0 before the first /clock, then within the bag's span
+    let diag = diagnostics(&lines);
+    let in_bag = diag
+        .iter()
+        .filter_map(|l| l.number("stamp"))
+        .filter(|t| (BAG_START_S..BAG_START_S + 9.0).contains(t))
+        .count();
+    assert!(in_bag >= 3, "too few /diagnostics in bag time: {diag:?}");
+    assert!(
+        diag.iter()
+            .filter_map(|l| l.number("stamp"))
+            .all(|t| t == 0.0 || (BAG_START_S..BAG_START_S + 9.0).contains(&t)),
+        "a /diagnostics stamp neither 0 nor bag time: {diag:?}"
     );
 }

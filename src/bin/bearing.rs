@@ -22,6 +22,11 @@ enum Command {
     Diagnose(cli::diagnose::DiagnoseArgs),
     /// Run the bearing defect model; report the expected lines, plot, CSV.
     Simulate(cli::simulate::SimulateArgs),
+    /// rosbag2 MCAP bags: write one from a recording or the simulator, show one.
+    #[command(subcommand)]
+    Bag(cli::bag::BagCommand),
+    /// Run the monitor offline on a bag (deterministic); print or record its reports.
+    Replay(cli::replay::ReplayArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -36,6 +41,8 @@ fn main() -> std::process::ExitCode {
         Command::Faults(args) => cli::faults::run(&args),
         Command::Diagnose(args) => cli::diagnose::run(&args),
         Command::Simulate(args) => cli::simulate::run(&args),
+        Command::Bag(command) => cli::bag::run(&command),
+        Command::Replay(args) => cli::replay::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

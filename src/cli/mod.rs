@@ -1,7 +1,9 @@
 //! The offline command line's subcommands: thin shells over the library.
 
+pub mod bag;
 pub mod diagnose;
 pub mod diagnose_plot;
 pub mod faults;
 pub mod plot;
+pub mod replay;
 pub mod simulate;

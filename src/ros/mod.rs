@@ -8,16 +8,20 @@
 //! - [`qos`]: the REP-2003 sensor-data and reliable profiles,
 //! - [`diagnostics`]: DiagnosticStatus / DiagnosticArray builders for /diagnostics,
 //! - [`node`]: node creation (domain id, name, parameters with a validator, isolation check),
-//! - [`reports`]: FaultSeverity / DiagnosticSpectrum filled from core results.
+//! - [`reports`]: FaultSeverity / DiagnosticSpectrum filled from core results,
+//! - [`bag`]: rosbag2 MCAP bags (write, read), [`replay`]: the offline monitor on a bag.
 
 pub mod args;
+pub mod bag;
 pub mod diagnostics;
 pub mod messages;
 pub mod monitor_node;
 pub mod msg_definition;
 pub mod node;
 pub mod params_file;
+pub mod player;
 pub mod qos;
+pub mod replay;
 pub mod reports;
 pub mod sim_node;
 pub mod watch;

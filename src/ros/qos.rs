@@ -41,6 +41,14 @@ pub fn diagnostics() -> QosProfile {
     reliable(DEFAULT_DEPTH)
 }
 
+/// The profile of /clock (rclcpp's `ClockQoS`): best effort, keep last 1, volatile.
+pub fn clock() -> QosProfile {
+    QosProfile::subscription_default()
+        .reliability_best_effort()
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 1 })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -64,9 +64,9 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                 if let Ok((m, _)) = r {
                     let t = started.elapsed().as_secs_f64();
                     println!(
-                        "[{t:6.1}s] severity {} fault={} confidence={:.2} severity={:.2} level={} rpm={:.1} bpfi_hz={:.2} iso={} v_rms_mm_s={:.2}",
+                        "[{t:6.1}s] severity {} fault={} confidence={:.2} severity={:.2} level={} rpm={:.1} bpfi_hz={:.2} iso={} v_rms_mm_s={:.2} stamp={:.3}",
                         m.header.frame_id, m.fault, m.confidence, m.severity_index, level_name(m.level),
-                        m.shaft_rpm, m.bpfi_hz, m.iso_zone, m.velocity_rms_mm_s
+                        m.shaft_rpm, m.bpfi_hz, m.iso_zone, m.velocity_rms_mm_s, m.header.stamp.to_seconds()
                     );
                     let mut s = summary.borrow_mut();
                     s.reports += 1;
@@ -86,10 +86,10 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                     let t = started.elapsed().as_secs_f64();
                     for st in m.status.iter().filter(|s| s.name.contains("bearing_monitor") || s.value("expected_bpfi_hz").is_some()) {
                         println!(
-                            "[{t:6.1}s] diagnostics \"{}\" hw={} level={} fault={} shaft_rpm={} expected_bpfi_hz={} msg=\"{}\"",
+                            "[{t:6.1}s] diagnostics \"{}\" hw={} level={} fault={} shaft_rpm={} expected_bpfi_hz={} stamp={:.3} msg=\"{}\"",
                             st.name, st.hardware_id, level_name(st.level),
                             st.value("fault").unwrap_or("-"), st.value("shaft_rpm").unwrap_or("-"),
-                            st.value("expected_bpfi_hz").unwrap_or("-"), st.message
+                            st.value("expected_bpfi_hz").unwrap_or("-"), m.header.stamp.to_seconds(), st.message
                         );
                         if let Some(p99) = st.value("hop_latency_p99_ms") {
                             println!("[{t:6.1}s] latency hop_latency_p99_ms={p99} hops={}", st.value("hops").unwrap_or("-"));

@@ -2,7 +2,9 @@
 //! sensor_msgs/Imu on `imu`) and `shaft_speed` (ShaftSpeed, or std_msgs/Float64 with a
 //! unit), keeps a rolling window per channel, diagnoses each hop and publishes
 //! `fault_severity`, `spectrum` and `/diagnostics`. All names are relative, so `__ns`
-//! and remapping work. Parameters: see [`params`] and params/monitor.yaml.
+//! and remapping work. Parameters: see [`params`] and params/monitor.yaml; with
+//! `use_sim_time:=true` the monitor's time (staleness, /diagnostics stamps) is the latest
+//! `/clock` (rosgraph_msgs/Clock, e.g. from `bearing_play`). The logic is [`core`].
 
 pub mod analysis;
 pub mod core;
@@ -20,7 +22,9 @@ use ros2_client::{Node, ParameterValue};
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
+use crate::ros::messages::rosgraph_msgs::Clock;
 use crate::ros::messages::sensor_msgs::Imu;
 use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
@@ -39,11 +43,27 @@ struct State {
     settings: Arc<Mutex<MonitorSettings>>,
     core: MonitorCore,
     started: Instant,
+    /// `use_sim_time`: the latest /clock [ns] (`Some(None)` before the first one);
+    /// `None`: wall clock.
+    sim_clock_ns: Option<Option<i64>>,
 }
 
 impl State {
+    /// The monitor's time [s]: /clock time with `use_sim_time`, else seconds since start.
     fn now_s(&self) -> f64 {
-        self.started.elapsed().as_secs_f64()
+        match self.sim_clock_ns {
+            Some(ns) => ns.unwrap_or(0) as f64 * 1e-9,
+            None => self.started.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// The stamp of /diagnostics: /clock time with `use_sim_time` (0 before the first
+    /// /clock, as in rclcpp), else the system time.
+    fn stamp(&self, node: &Node) -> Time {
+        match self.sim_clock_ns {
+            Some(ns) => Time::from_nanos(ns.unwrap_or(0)),
+            None => node.time_now().into(),
+        }
     }
 
     /// Picks up parameter sets.
@@ -98,10 +118,24 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         &qos::diagnostics(),
     )?;
 
+    // use_sim_time: our own rosgraph_msgs/Clock subscription (ros2-client's /clock reader
+    // uses builtin_interfaces/Time, which a ROS /clock publisher never matches)
+    let sim_time = setup.parameters.get("use_sim_time") == Some(&ParameterValue::Boolean(true));
+    let clock_sub = if sim_time {
+        let topic = node.create_topic(
+            &setup.topic_name(ros, "/clock")?,
+            Clock::type_name(),
+            &qos::clock(),
+        )?;
+        Some(node.create_subscription::<Clock>(&topic, None)?)
+    } else {
+        None
+    };
     let state = Rc::new(RefCell::new(State {
         settings,
         core,
         started: Instant::now(),
+        sim_clock_ns: sim_time.then_some(None),
     }));
     let speed_name = setup.topic_name(ros, "shaft_speed")?;
     let (mut imu_sub, mut vib_sub, mut f64_sub, mut speed_sub) = (None, None, None, None);
@@ -185,6 +219,18 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
             .detach();
     }
 
+    if let Some(sub) = &clock_sub {
+        let state = Rc::clone(&state);
+        executor
+            .spawn(sub.async_stream().for_each(move |r| {
+                if let Ok((m, _)) = r {
+                    state.borrow_mut().sim_clock_ns = Some(Some(m.clock.to_nanos()));
+                }
+                futures::future::ready(())
+            }))
+            .detach();
+    }
+
     // speed input
     if let Some(sub) = &f64_sub {
         let state = Rc::clone(&state);
@@ -226,7 +272,8 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
                 let mut s = state.borrow_mut();
                 s.refresh();
                 let now = s.now_s();
-                s.core.diagnostics(&node_name, node.time_now().into(), now)
+                let stamp = s.stamp(&node);
+                s.core.diagnostics(&node_name, stamp, now)
             };
             if let Err(e) = diagnostics_pub.publish(array) {
                 eprintln!("warning: DiagnosticArray not sent: {e:?}");

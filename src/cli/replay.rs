@@ -1,0 +1,118 @@
+//! `bearing replay`: the monitor run offline on a bag (deterministic, no DDS), one line
+//! per FaultSeverity, optionally the outputs recorded into a bag.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use crate::ros::args::{parse_ros_args, RosArgs};
+use crate::ros::bag::Bag;
+use crate::ros::monitor_node::params::{declared, validate, MonitorSettings};
+use crate::ros::node::NodeSetup;
+use crate::ros::replay::{replay, InputTopics, OutputRecorder, ReplayOutput};
+use crate::ros::reports::fault_severity_json;
+
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// Bag folder (or one .mcap file) with /vibration and /shaft_speed.
+    pub bag: PathBuf,
+    /// Monitor parameter file (as for bearing_monitor, e.g. params/monitor.yaml).
+    #[arg(long)]
+    pub params_file: Option<PathBuf>,
+    /// A monitor parameter NAME:=VALUE (repeatable; overrides the file).
+    #[arg(short = 'p', long = "param", value_name = "NAME:=VALUE")]
+    pub params: Vec<String>,
+    /// Print one JSON line per FaultSeverity (the message's fields).
+    #[arg(long)]
+    pub json: bool,
+    /// Write /fault_severity, /spectrum and /diagnostics to this new bag folder.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Vibration topic in the bag (VibrationBatch, or Imu with vibration_input:=imu).
+    #[arg(long, default_value = "/vibration")]
+    pub vibration_topic: String,
+    /// Speed topic in the bag (ShaftSpeed, or Float64 with speed_input:=float64).
+    #[arg(long, default_value = "/shaft_speed")]
+    pub speed_topic: String,
+}
+
+/// The monitor settings of `bearing_monitor` from a parameter file and `NAME:=VALUE`
+/// overrides, validated as the node validates them.
+pub fn settings_of(params_file: Option<&PathBuf>, params: &[String]) -> Result<MonitorSettings> {
+    // the same parsing as `bearing_monitor --ros-args --params-file F -p NAME:=VALUE`
+    let mut line = vec!["--ros-args".to_string()];
+    if let Some(f) = params_file {
+        line.push("--params-file".into());
+        line.push(f.display().to_string());
+    }
+    for p in params {
+        line.push("-p".into());
+        line.push(p.clone());
+    }
+    let ros: RosArgs = parse_ros_args(line).context("bad parameters")?.ros;
+    let setup = NodeSetup::resolve("bearing_monitor", &ros, 0, &declared(), &validate)?;
+    for name in &setup.ignored_overrides {
+        eprintln!("warning: parameter `{name}` ignored: not declared by bearing_monitor");
+    }
+    let mut settings = MonitorSettings::default();
+    for (name, value) in &setup.parameters {
+        settings.apply(name, value);
+    }
+    Ok(settings)
+}
+
+/// Runs `bearing replay`.
+pub fn run(args: &ReplayArgs) -> Result<()> {
+    let settings = settings_of(args.params_file.as_ref(), &args.params)?;
+    let bag = Bag::open(&args.bag)?;
+    let topics = InputTopics {
+        vibration: args.vibration_topic.clone(),
+        imu: args.vibration_topic.clone(),
+        shaft_speed: args.speed_topic.clone(),
+    };
+    let mut recorder = match &args.record {
+        Some(dir) => Some(OutputRecorder::create(dir)?),
+        None => None,
+    };
+    let stats = replay(&bag, &settings, &topics, "bearing_monitor", |t, out| {
+        if let ReplayOutput::Severity(m) = &out {
+            if args.json {
+                println!("{}", fault_severity_json(m));
+            } else {
+                println!(
+                    "t={:.3}s frame={} fault={} confidence={:.3} severity={:.3} level={} rpm={:.1} iso_zone={}",
+                    m.header.stamp.to_seconds(),
+                    m.header.frame_id,
+                    m.fault,
+                    m.confidence,
+                    m.severity_index,
+                    ["OK", "WARN", "ERROR"].get(usize::from(m.level)).unwrap_or(&"?"),
+                    m.shaft_rpm,
+                    m.iso_zone
+                );
+            }
+        }
+        match recorder.as_mut() {
+            Some(r) => r.record(t, &out),
+            None => Ok(()),
+        }
+    })
+    .map_err(|e| anyhow::anyhow!("replay of {}: {e}", args.bag.display()))?;
+    if let Some(r) = recorder {
+        let info = r.finish()?;
+        eprintln!(
+            "recorded {} messages into {}",
+            info.message_count,
+            args.record
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default()
+        );
+    }
+    eprintln!(
+        "replayed {} inputs ({} undecodable): {} reports, {} diagnostics",
+        stats.inputs, stats.undecodable, stats.reports, stats.diagnostics
+    );
+    Ok(())
+}
