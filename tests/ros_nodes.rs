@@ -331,20 +331,32 @@ fn graph_replay_with_clock_runs_the_monitor_on_bag_time() {
         ],
     );
     let lines = watch(66, 16.0);
+    // the offline replay of the same bag: what the monitor must say, hop for hop
+    let settings = bearing_monitor::cli::replay::settings_of(
+        Some(&std::path::PathBuf::from("params/monitor.yaml")),
+        &[],
+    )
+    .expect("params/monitor.yaml");
+    let bag = bearing_monitor::ros::bag::Bag::open(&dir).expect("bag");
+    let mut offline = Vec::new();
+    bearing_monitor::ros::replay::replay(
+        &bag,
+        &settings,
+        &Default::default(),
+        "bearing_monitor",
+        |_, out| {
+            if let bearing_monitor::ros::replay::ReplayOutput::Severity(m) = out {
+                offline.push((format!("{:.3}", m.header.stamp.to_seconds()), m.fault));
+            }
+            Ok(())
+        },
+    )
+    .expect("offline replay");
     let _ = std::fs::remove_dir_all(&dir);
     let sev = severities(&lines);
     assert!(
         sev.len() >= 5,
         "too few fault reports from the played bag: {lines:?}"
-    );
-    let inner = sev
-        .iter()
-        .filter(|l| l.field("fault") == Some("inner_race"))
-        .count();
-    assert!(
-        2 * inner >= sev.len(),
-        "inner race in only {inner} of {}: {sev:?}",
-        sev.len()
     );
     // reports are stamped with the end of their window: bag time
     for l in &sev {
@@ -354,6 +366,36 @@ fn graph_replay_with_clock_runs_the_monitor_on_bag_time() {
             "report stamp {t} not in bag time: {l:?}"
         );
     }
+    // the same hops as offline (best effort may lose a batch: most, not all) with the same
+    // fault family at each
+    let matched: Vec<_> = sev
+        .iter()
+        .filter_map(|l| {
+            let stamp = l.field("stamp")?;
+            let want = offline.iter().find(|(s, _)| s == stamp)?;
+            Some((
+                stamp.to_string(),
+                l.field("fault")?.to_string(),
+                want.1.clone(),
+            ))
+        })
+        .collect();
+    assert!(
+        10 * matched.len() >= 8 * offline.len(),
+        "graph hops {matched:?} vs offline {offline:?}"
+    );
+    let differ: Vec<_> = matched
+        .iter()
+        .filter(|(_, live, want)| live != want)
+        .collect();
+    assert!(
+        differ.len() <= 1,
+        "graph and offline replay disagree: {differ:?}"
+    );
+    assert!(
+        offline.iter().any(|(_, f)| f == "inner_race"),
+        "{offline:?}"
+    );
     // /diagnostics in sim time: 0 before the first /clock, then within the bag's span
     let diag = diagnostics(&lines);
     let in_bag = diag

@@ -297,7 +297,7 @@ fn info(path: &Path, json: bool) -> Result<()> {
     println!("bag:       {}", path.display());
     if let Some(i) = &bag.info {
         println!(
-            "metadata:  version 9 reader, ros_distro `{}`, files {:?}",
+            "metadata:  ros_distro `{}`, files {:?}",
             i.ros_distro, i.files
         );
     }
