@@ -197,8 +197,13 @@ fn replay_lines(dir: &std::path::Path) -> (Vec<String>, Vec<FaultSeverity>) {
         &MonitorSettings::default(),
         &InputTopics::default(),
         "bearing_monitor",
-        |_, out| {
+        |t, out| {
             if let ReplayOutput::Severity(m) = out {
+                assert_eq!(
+                    t as i64,
+                    m.header.stamp.to_nanos(),
+                    "a report's time is its stamp"
+                );
                 lines.push(fault_severity_json(&m));
                 reports.push(m);
             }

@@ -59,7 +59,7 @@ pub struct ReplayStats {
 }
 
 /// Replays `bag` into a monitor with `settings`; `sink` gets each output with its bag
-/// time [ns] in order. /diagnostics is produced at `diagnostics_rate_hz` of bag time from
+/// time [ns] (a hop's: its stamp, the window's end; /diagnostics: its stamp). /diagnostics is produced at `diagnostics_rate_hz` of bag time from
 /// the first input on, named `node_name`.
 pub fn replay(
     bag: &Bag,
@@ -129,9 +129,11 @@ pub fn replay(
         };
         match hop {
             Ok(Some(out)) => {
-                emit(t, ReplayOutput::Severity(out.severity), &mut stats)?;
+                // a hop's outputs carry its window's end: that is their time
+                let at = u64::try_from(out.severity.header.stamp.to_nanos()).unwrap_or(t);
+                emit(at, ReplayOutput::Severity(out.severity), &mut stats)?;
                 for s in out.spectra {
-                    emit(t, ReplayOutput::Spectrum(s), &mut stats)?;
+                    emit(at, ReplayOutput::Spectrum(s), &mut stats)?;
                 }
             }
             Ok(None) => {}
@@ -145,7 +147,7 @@ pub fn replay(
 }
 
 /// Writes the monitor's outputs into a bag: `/fault_severity`, `/spectrum` and
-/// `/diagnostics` with the monitor's QoS, log time = the time they were produced.
+/// `/diagnostics` with the monitor's QoS, log time = their stamp.
 pub struct OutputRecorder {
     writer: BagWriter,
 }
