@@ -1,8 +1,9 @@
 //! Model benchmarks: right-hand side cost (criterion) and real-time factors of whole
-//! runs (printed: simulated seconds per wall-clock and per CPU second).
+//! runs (printed: simulated seconds per wall-clock and per CPU second, medians over
+//! 5 single full-model runs and over 7 groups of 8 reduced-model runs).
 //!
-//! `cargo bench --bench model` (all), `cargo bench --bench model -- realtime` (the
-//! real-time figures only).
+//! `cargo bench --bench model` (all), `taskset -c 1 cargo bench --bench model -- realtime`
+//! (the real-time figures only, pinned to one core).
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::cli::simulate::thread_cpu_seconds;
@@ -23,19 +24,44 @@ fn case(id: &str, rpm: f64, model: ModelKind) -> (bearing_monitor::bearing::Bear
 
 const CASES: [(&str, f64); 2] = [("DFM-85", 900.0), ("SKF-6205", 1797.0)];
 
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn realtime() {
-    println!("real-time factors (1 s recorded + 0.05 s transient, defect Ra = 4.6764 um, 50 N):");
+    println!(
+        "real-time factors (1 s recorded + 0.05 s transient at 20 kHz, Ra = 4.6764 um, 50 N, \
+         default integrator), medians of repeated runs:"
+    );
     for (id, rpm) in CASES {
         for model in [ModelKind::Full, ModelKind::Reduced] {
             let (b, c) = case(id, rpm, model);
             let simulated = c.output.duration_s + c.output.transient_s;
-            let (w0, c0) = (Instant::now(), thread_cpu_seconds());
-            let r = simulate(&b, &c).expect("simulation");
-            let (wall, cpu) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds() - c0);
+            // The thread CPU clock advances in scheduler ticks (~4 ms): time groups of
+            // runs long enough (~0.1 s) and take the median over the groups.
+            let (groups, per_group) = if model == ModelKind::Full {
+                (5, 1)
+            } else {
+                (7, 8)
+            };
+            let (mut walls, mut cpus, mut stats) = (Vec::new(), Vec::new(), None);
+            for _ in 0..groups {
+                let (w0, c0) = (Instant::now(), thread_cpu_seconds());
+                for _ in 0..per_group {
+                    stats = Some(simulate(&b, &c).expect("simulation").stats);
+                }
+                walls.push(w0.elapsed().as_secs_f64() / f64::from(per_group));
+                cpus.push((thread_cpu_seconds() - c0) / f64::from(per_group));
+            }
+            let s = stats.expect("at least one run");
+            let (wall, cpu) = (median(walls), median(cpus));
             println!(
-                "  {id:9} {rpm:6} r/min {model:?}: {:8} steps, {:8} rhs, wall {wall:.3} s -> {:6.1} x, cpu {cpu:.3} s -> {:6.1} x",
-                r.stats.steps,
-                r.stats.rhs_evaluations,
+                "  {id:9} {rpm:6} r/min {:7}: {:7} steps, {:7} rhs, median of {groups} x \
+                 {per_group}: wall {wall:.4} s -> {:6.1} x, cpu {cpu:.4} s -> {:6.1} x",
+                format!("{model:?}"),
+                s.steps,
+                s.rhs_evaluations,
                 simulated / wall,
                 simulated / cpu
             );

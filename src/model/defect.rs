@@ -146,13 +146,24 @@ impl Defect {
         if psi_rad.abs() > self.half_span_rad {
             return 0.0;
         }
-        let phase = self.rate * (psi_rad + self.half_span_rad);
+        let (s, c) = self.profile_argument(psi_rad).sin_cos();
+        self.depth_from_sin_cos(s, c)
+    }
+
+    /// The argument 2 pi Nw (psi + span/2) / span [rad] whose sine and cosine give the
+    /// depth inside the span ([`depth_from_sin_cos`](Defect::depth_from_sin_cos)).
+    #[inline(always)]
+    pub fn profile_argument(&self, psi_rad: f64) -> f64 {
+        2.0 * self.rate * (psi_rad + self.half_span_rad)
+    }
+
+    /// Depth [m] inside the span from sin and cos of the profile argument:
+    /// Ra sin (sine), Ra (1 - cos) / 2 = Ra sin^2(argument / 2) (depression).
+    #[inline(always)]
+    pub fn depth_from_sin_cos(&self, sin_arg: f64, cos_arg: f64) -> f64 {
         match self.profile {
-            DefectProfile::Sine => self.amplitude_m * (2.0 * phase).sin(),
-            DefectProfile::Depression => {
-                let s = phase.sin();
-                self.amplitude_m * s * s
-            }
+            DefectProfile::Sine => self.amplitude_m * sin_arg,
+            DefectProfile::Depression => 0.5 * self.amplitude_m * (1.0 - cos_arg),
         }
     }
 }

@@ -7,7 +7,9 @@
 //! m_r x'' = -sum Q_in cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_in sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive};
+use super::{
+    ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive, ProfilePhase, Trig,
+};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -29,6 +31,7 @@ pub struct FullModel {
     spacing_rad: f64,
     offsets: Vec<(f64, f64)>,
     position_limit_m: f64,
+    phase: ProfilePhase,
 }
 
 impl FullModel {
@@ -49,6 +52,7 @@ impl FullModel {
             spacing_rad: spacing,
             offsets: ball_offsets(bearing.balls as usize),
             position_limit_m: 0.05 * bearing.ball_diameter_m,
+            phase: ProfilePhase::default(),
         }
     }
 
@@ -83,14 +87,7 @@ impl FullModel {
         let (acc, housing_dot) = rest.split_at_mut(n);
         let (rotor_acc, ball_acc) = acc.split_at_mut(2);
         let (s, c) = (tr.sin_cage, tr.cos_cage);
-        let (on_defect, depth) = match &d.defect {
-            Some(def) => ball_on_defect(
-                Some(def),
-                wrap_pi(tr.cage_rad - def.start_angle_rad - tr.shaft_rad),
-                nb,
-            ),
-            None => (usize::MAX, 0.0),
-        };
+        let (on_defect, depth) = self.defect_under_ball(&tr);
         let centrifugal = self.half_pitch_m * d.kinematics.cage_rad_s * d.kinematics.cage_rad_s;
         let inv_mb = self.inverse_ball_mass;
         let g = self.half_gap_m;
@@ -101,10 +98,19 @@ impl FullModel {
         let balls = self.offsets.iter().zip(z).zip(vz).zip(ball_acc.iter_mut());
         for (j, (((&(cj, sj), &zj), &vj), aj)) in balls.enumerate() {
             let h = if j == on_defect { depth } else { 0.0 };
-            let a = (u * cj + v * sj - zj - g - h).max(0.0);
-            let b = (zj - g).max(0.0);
-            let q_in = self.k_in * a * a.sqrt();
-            let q_out = self.k_out * b * b.sqrt();
+            let a = u * cj + v * sj - zj - g - h;
+            let b = zj - g;
+            // Balls out of the load zone have an open inner contact: no square root.
+            let q_in = if a > 0.0 {
+                self.k_in * a * a.sqrt()
+            } else {
+                0.0
+            };
+            let q_out = if b > 0.0 {
+                self.k_out * b * b.sqrt()
+            } else {
+                0.0
+            };
             *aj = (q_in - q_out - self.ball_damping_n_s_m * vj) * inv_mb + centrifugal;
             fu += q_in * cj;
             fv += q_in * sj;
@@ -126,6 +132,20 @@ impl FullModel {
         ContactTotals {
             inner_force_n: total,
             max_ball_load_n: max_q,
+        }
+    }
+
+    /// The ball on the defect and the depth under it (see [`ball_on_defect`]).
+    #[inline(always)]
+    fn defect_under_ball(&self, tr: &Trig) -> (usize, f64) {
+        match &self.drive.defect {
+            Some(def) => ball_on_defect(
+                Some(def),
+                wrap_pi(tr.cage_rad - def.start_angle_rad - tr.shaft_rad),
+                self.balls,
+                &self.phase,
+            ),
+            None => (usize::MAX, 0.0),
         }
     }
 

@@ -28,23 +28,51 @@ pub struct Trig {
     pub cos_cage: f64,
 }
 
-/// Above this angle step the sin/cos cache is refreshed exactly; below, the angle
-/// addition with 9th/10th-order Taylor terms is exact to ~1e-20.
+/// Above this angle step the sin/cos caches are refreshed exactly; below, the angle
+/// addition with Taylor terms up to d^5 / d^6 is exact to double precision
+/// (d^7 / 7! < 3e-16 at 0.02 rad). The right-hand side is called at angle steps of
+/// ~1e-3 rad, so one exact `sin_cos` serves tens of calls at a few multiplications each.
 const TRIG_REUSE_RAD: f64 = 0.02;
+
+/// Taylor coefficients of sin(d) / d and cos(d) in powers of d^2.
+const SIN_TAYLOR: [f64; 3] = [1.0, -1.0 / 6.0, 1.0 / 120.0];
+const COS_TAYLOR: [f64; 4] = [1.0, -1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0];
 
 #[inline(always)]
 fn small_sin_cos(d: f64) -> (f64, f64) {
-    // Multiplications by constant reciprocals: no division in the hot path.
-    const I6: f64 = 1.0 / 6.0;
-    const I20: f64 = 1.0 / 20.0;
-    const I42: f64 = 1.0 / 42.0;
-    const I12: f64 = 1.0 / 12.0;
-    const I30: f64 = 1.0 / 30.0;
-    const I56: f64 = 1.0 / 56.0;
     let d2 = d * d;
-    let s = d * (1.0 - d2 * I6 * (1.0 - d2 * I20 * (1.0 - d2 * I42)));
-    let c = 1.0 - 0.5 * d2 * (1.0 - d2 * I12 * (1.0 - d2 * I30 * (1.0 - d2 * I56)));
-    (s, c)
+    // Horner in d^2; the constant coefficients mean no division in the hot path.
+    let s = SIN_TAYLOR.iter().rev().fold(0.0, |acc, &c| acc * d2 + c);
+    let c = COS_TAYLOR.iter().rev().fold(0.0, |acc, &c| acc * d2 + c);
+    (d * s, c)
+}
+
+/// sin and cos of the defect profile's argument ([`Defect::profile_argument`]), cached
+/// like [`Kinematics::trig`]: between two right-hand side calls the argument moves by
+/// a few hundredths of a radian, so one exact `sin_cos` serves several calls.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ProfilePhase(std::cell::Cell<(f64, f64, f64)>);
+
+impl Default for ProfilePhase {
+    fn default() -> Self {
+        ProfilePhase(std::cell::Cell::new((f64::NAN, 0.0, 0.0)))
+    }
+}
+
+impl ProfilePhase {
+    /// (sin, cos) of `arg`.
+    #[inline(always)]
+    fn sin_cos(&self, arg: f64) -> (f64, f64) {
+        let (a0, s0, c0) = self.0.get();
+        let d = arg - a0;
+        if d.abs() <= TRIG_REUSE_RAD {
+            let (sd, cd) = small_sin_cos(d);
+            return (s0 * cd + c0 * sd, c0 * cd - s0 * sd);
+        }
+        let (s, c) = arg.sin_cos();
+        self.0.set((arg, s, c));
+        (s, c)
+    }
 }
 
 /// Shaft and cage angles as accumulators: angle(t) = angle0 + rate (t - t0).
@@ -211,7 +239,12 @@ pub(crate) fn ball_offsets(balls: usize) -> Vec<(f64, f64)> {
 /// The ball nearest the defect and the defect depth under it [m] (0 when no ball is
 /// inside the span). `psi0` is ball 0's angle from the defect centre.
 #[inline(always)]
-pub(crate) fn ball_on_defect(defect: Option<&Defect>, psi0: f64, balls: usize) -> (usize, f64) {
+pub(crate) fn ball_on_defect(
+    defect: Option<&Defect>,
+    psi0: f64,
+    balls: usize,
+    phase: &ProfilePhase,
+) -> (usize, f64) {
     let Some(d) = defect else {
         return (usize::MAX, 0.0);
     };
@@ -224,7 +257,8 @@ pub(crate) fn ball_on_defect(defect: Option<&Defect>, psi0: f64, balls: usize) -
     // defect centre is psi0 + k spacing, already in [-spacing/2, spacing/2] (no wrap).
     let psi = psi0 + k as f64 * spacing;
     if psi.abs() <= d.half_span_rad() {
-        (j, d.depth_m(psi))
+        let (s, c) = phase.sin_cos(d.profile_argument(psi));
+        (j, d.depth_from_sin_cos(s, c))
     } else {
         (usize::MAX, 0.0)
     }
@@ -343,6 +377,21 @@ mod tests {
         assert!((before.1.rem_euclid(TAU) - after.1).abs() < 1e-12);
         assert!((k.shaft_rad_s - 40.0 * PI).abs() < 1e-12);
         assert!((k.cage_rad_s - 20.0 * PI * 0.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cached_profile_phase_matches_the_exact_values() {
+        let p = ProfilePhase::default();
+        for i in 0..20_000 {
+            // Arguments creeping up by 3e-3 rad, now and then jumping back or far ahead.
+            let a = 3e-3 * f64::from(i) - if i % 7 == 0 { 0.01 } else { 0.0 }
+                + if i % 101 == 0 { 40.0 } else { 0.0 };
+            let (s, c) = p.sin_cos(a);
+            assert!(
+                (s - a.sin()).abs() < 1e-14 && (c - a.cos()).abs() < 1e-14,
+                "{a}"
+            );
+        }
     }
 
     #[test]

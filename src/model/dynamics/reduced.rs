@@ -5,7 +5,7 @@
 //! m_r x'' = -sum Q_j cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_j sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive};
+use super::{ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive, ProfilePhase};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -22,6 +22,7 @@ pub struct ReducedModel {
     spacing_rad: f64,
     offsets: Vec<(f64, f64)>,
     position_limit_m: f64,
+    phase: ProfilePhase,
 }
 
 impl ReducedModel {
@@ -36,6 +37,7 @@ impl ReducedModel {
             spacing_rad: spacing,
             offsets: ball_offsets(bearing.balls as usize),
             position_limit_m: 0.05 * bearing.ball_diameter_m,
+            phase: ProfilePhase::default(),
         }
     }
 
@@ -56,6 +58,7 @@ impl ReducedModel {
                 Some(def),
                 wrap_pi(tr.cage_rad - def.start_angle_rad - tr.shaft_rad),
                 self.balls,
+                &self.phase,
             ),
             None => (usize::MAX, 0.0),
         };
@@ -64,12 +67,15 @@ impl ReducedModel {
         let (mut fu, mut fv, mut total, mut max_q) = (0.0, 0.0, 0.0, 0.0_f64);
         for (j, &(cj, sj)) in self.offsets.iter().enumerate() {
             let h = if j == on_defect { depth } else { 0.0 };
-            let a = (u * cj + v * sj - self.gap_m - h).max(0.0);
-            let q = self.k_series * a * a.sqrt();
-            fu += q * cj;
-            fv += q * sj;
-            total += q;
-            max_q = max_q.max(q);
+            let a = u * cj + v * sj - self.gap_m - h;
+            // Only the balls in the load zone touch: no square root for the others.
+            if a > 0.0 {
+                let q = self.k_series * a * a.sqrt();
+                fu += q * cj;
+                fv += q * sj;
+                total += q;
+                max_q = max_q.max(q);
+            }
         }
         let (fx, fy) = (fu * c - fv * s, fu * s + fv * c);
         let f_u = d.imbalance_kg_m * d.kinematics.shaft_rad_s * d.kinematics.shaft_rad_s;

@@ -49,6 +49,56 @@ const EXPO: f64 = 0.2 - BETA * 0.75;
 const MAX_GROWTH: f64 = 10.0;
 const MAX_SHRINK: f64 = 0.2;
 
+/// x^p for x >= 0, p in [0, 1], to ~1e-6 relative, without a library call (step-size
+/// factors need ~3 digits; `powf` costs as much as a reduced-model right-hand side):
+/// log2 from the exponent bits and the atanh series of the mantissa, 2^y from a
+/// polynomial. Zero and denormals count as 1e-300.
+#[inline]
+fn step_factor_power(x: f64, p: f64) -> f64 {
+    const MANTISSA: u64 = 0x000f_ffff_ffff_ffff;
+    const ONE: u64 = 0x3ff0_0000_0000_0000;
+    // atanh(t) / t in powers of t^2, and e^z in powers of z.
+    const ATANH: [f64; 7] = [
+        1.0,
+        1.0 / 3.0,
+        1.0 / 5.0,
+        1.0 / 7.0,
+        1.0 / 9.0,
+        1.0 / 11.0,
+        1.0 / 13.0,
+    ];
+    const EXP: [f64; 10] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+    ];
+    let bits = x.max(1e-300).to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & MANTISSA) | ONE);
+    // log2 m = 2 atanh(t) / ln 2, t = (m - 1) / (m + 1) in [0, 1/3): error ~ t^15 / 15.
+    let t = (m - 1.0) / (m + 1.0);
+    let atanh = t * ATANH.iter().rev().fold(0.0, |acc, &c| acc * t * t + c);
+    let y = p * (exponent as f64 + 2.0 * std::f64::consts::LOG2_E * atanh);
+    // 2^y = 2^k 2^f, k = floor(y) by truncation (no rounding instruction on baseline x86-64).
+    let mut k = y as i64;
+    let mut f = y - k as f64;
+    if f < 0.0 {
+        f += 1.0;
+        k -= 1;
+    }
+    // 2^f = e^z, z in [0, ln 2): error ~ z^10 / 10! < 1e-8.
+    let z = f * std::f64::consts::LN_2;
+    let two_f = EXP.iter().rev().fold(0.0, |acc, &c| acc * z + c);
+    two_f * f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
+}
+
 /// Adaptive Dormand-Prince 5(4). The error of each step is the RMS over components of
 /// `err_i / (atol_i + rtol max(|y_i|, |y_new_i|))`; a step is accepted when it is <= 1.
 #[derive(Debug, Clone)]
@@ -225,10 +275,9 @@ impl Integrator for Dopri5 {
                 }
                 continue;
             }
-            // Step-size factors need ~3 digits: single-precision powf is much cheaper.
-            let fac11 = f64::from((err as f32).powf(EXPO as f32));
+            let fac11 = step_factor_power(err, EXPO);
             if err <= 1.0 {
-                let grow = (fac11 / f64::from((self.fac_old as f32).powf(BETA as f32)) / SAFETY)
+                let grow = (fac11 / step_factor_power(self.fac_old, BETA) / SAFETY)
                     .clamp(1.0 / MAX_GROWTH, 1.0 / MAX_SHRINK);
                 let mut h_next = h / grow;
                 if last_rejected {
@@ -278,4 +327,27 @@ impl Integrator for Dopri5 {
     fn stats(&self) -> StepStats {
         self.stats
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_factor_power;
+
+    #[test]
+    fn step_factor_power_matches_powf() {
+        for p in [EXPO_TEST, 0.04, 0.2, 1.0] {
+            for i in -300..=30 {
+                let x = 10f64.powf(f64::from(i) * 0.05) * 1.37;
+                let (fast, exact) = (step_factor_power(x, p), x.powf(p));
+                assert!(
+                    (fast / exact - 1.0).abs() < 1e-6,
+                    "{x}^{p}: {fast} vs {exact}"
+                );
+            }
+        }
+        assert!(step_factor_power(0.0, 0.17) < 1e-50);
+        assert_eq!(step_factor_power(1.0, 0.17), 1.0);
+    }
+
+    const EXPO_TEST: f64 = super::EXPO;
 }
