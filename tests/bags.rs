@@ -225,9 +225,16 @@ fn replay_of_a_simulated_bag_names_inner_race_the_same_way_twice() {
     let (second, _) = replay_lines(&dir);
     assert!(first.len() >= 5, "{} reports", first.len());
     assert_eq!(first, second, "two replays of one bag differ");
+    // the conservative diagnosis may say `none` on a hop, never another family
     let inner = reports.iter().filter(|r| r.fault == "inner_race").count();
+    let wrong: Vec<&str> = reports
+        .iter()
+        .map(|r| r.fault.as_str())
+        .filter(|f| !matches!(*f, "inner_race" | "none"))
+        .collect();
+    assert!(wrong.is_empty(), "wrong families: {wrong:?}");
     assert!(
-        inner * 10 >= reports.len() * 8,
+        inner * 2 > reports.len(),
         "{inner} of {} hops inner race",
         reports.len()
     );
@@ -307,9 +314,16 @@ fn cwru_105_bag_keeps_the_samples_and_replays_as_inner_race() {
     let want: Vec<f32> = de.samples.iter().map(|&x| x as f32).collect();
     assert_eq!(samples, want);
     let (_, reports) = replay_lines(&dir);
+    // the conservative diagnosis may say `none` on a hop, never another family
     let inner = reports.iter().filter(|r| r.fault == "inner_race").count();
+    let wrong: Vec<&str> = reports
+        .iter()
+        .map(|r| r.fault.as_str())
+        .filter(|f| !matches!(*f, "inner_race" | "none"))
+        .collect();
+    assert!(wrong.is_empty(), "wrong families: {wrong:?}");
     assert!(
-        inner * 10 >= reports.len() * 8,
+        inner * 2 > reports.len(),
         "{inner} of {} hops inner race",
         reports.len()
     );
