@@ -33,10 +33,16 @@ impl Default for WindowConfig {
 /// Why a batch was not appended.
 #[derive(Debug, Error, PartialEq)]
 pub enum BatchRejected {
-    #[error("batch starts at {stamp_s:.6} s but the previous one ended at {expected_s:.6} s: duplicate or out of order, dropped")]
+    /// The batch has the stamp of the previous batch.
+    #[error("batch repeats the stamp {stamp_s:.6} s of the previous one: duplicate, dropped")]
+    Duplicate { stamp_s: f64 },
+    /// The batch starts before the previous one ended.
+    #[error("batch starts at {stamp_s:.6} s but the previous one ended at {expected_s:.6} s: out of order, dropped")]
     OutOfOrder { stamp_s: f64, expected_s: f64 },
+    /// The rate is not finite or not positive.
     #[error("sample rate must be finite and > 0 Hz, got {0}")]
     BadRate(f64),
+    /// No samples.
     #[error("empty batch")]
     Empty,
 }
@@ -62,6 +68,8 @@ pub struct RollingWindow {
     samples: VecDeque<f64>,
     /// Stamp of the sample after the newest one [s].
     next_stamp_s: Option<f64>,
+    /// Stamp of the newest batch's first sample [s].
+    last_start_s: Option<f64>,
     since_hop: usize,
 }
 
@@ -72,6 +80,7 @@ impl RollingWindow {
             rate_hz: 0.0,
             samples: VecDeque::new(),
             next_stamp_s: None,
+            last_start_s: None,
             since_hop: 0,
         }
     }
@@ -93,6 +102,7 @@ impl RollingWindow {
     pub fn reset(&mut self) {
         self.samples.clear();
         self.next_stamp_s = None;
+        self.last_start_s = None;
         self.since_hop = 0;
     }
 
@@ -115,10 +125,16 @@ impl RollingWindow {
             _ if self.samples.is_empty() => Continuity::Started,
             _ if rate_hz != self.rate_hz => Continuity::RateChanged(self.rate_hz),
             Some(expected) if stamp_s < expected - tol => {
+                if self
+                    .last_start_s
+                    .is_some_and(|s| (stamp_s - s).abs() <= tol)
+                {
+                    return Err(BatchRejected::Duplicate { stamp_s });
+                }
                 return Err(BatchRejected::OutOfOrder {
                     stamp_s,
                     expected_s: expected,
-                })
+                });
             }
             Some(expected) if stamp_s > expected + tol => Continuity::Gap(stamp_s - expected),
             _ => Continuity::Continuous,
@@ -134,6 +150,7 @@ impl RollingWindow {
         self.samples.extend(&samples[samples.len() - keep..]);
         self.since_hop += samples.len();
         self.next_stamp_s = Some(stamp_s + samples.len() as f64 / rate_hz);
+        self.last_start_s = Some(stamp_s);
         Ok(continuity)
     }
 
@@ -188,6 +205,10 @@ mod tests {
     fn gaps_rate_changes_and_duplicates() {
         let mut w = RollingWindow::new(cfg());
         w.push(0.0, 1000.0, &[0.0; 100]).unwrap();
+        assert_eq!(
+            w.push(0.0, 1000.0, &[0.0; 100]),
+            Err(BatchRejected::Duplicate { stamp_s: 0.0 })
+        );
         assert!(matches!(
             w.push(0.05, 1000.0, &[0.0; 100]),
             Err(BatchRejected::OutOfOrder { .. })
