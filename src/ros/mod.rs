@@ -12,6 +12,7 @@
 
 pub mod args;
 pub mod diagnostics;
+pub mod loadgen;
 pub mod messages;
 pub mod monitor_node;
 pub mod msg_definition;
