@@ -66,6 +66,7 @@ fn main() -> anyhow::Result<()> {
             if c.push(
                 Some(t),
                 stamp,
+                stamp,
                 fs,
                 b,
                 Some(sim_settings.rpm),

@@ -24,3 +24,5 @@
     stale_timeout_s: 2.0            # no vibration or speed for this long: STALE [s], 0 < x <= 3600
     spectrum_max_bins: 4096         # most bins per DiagnosticSpectrum (peak-hold decimation), 64..32768
     publish_spectrum: true          # publish `spectrum` (raw and envelope)
+    max_batch_samples: 65536        # larger VibrationBatch messages are dropped (and named in /diagnostics), 16..1048576
+    max_channels: 64                # most vibration channels (frame ids); batches of further frames are dropped, 1..1024

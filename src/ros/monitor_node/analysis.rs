@@ -6,7 +6,9 @@ use std::time::Instant;
 use crate::bearing::{fault_frequencies, Bearing};
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
 use crate::dsp::{amplitude_spectrum, Spectrum, Window};
-use crate::monitor::{RollingWindow, WindowConfig};
+use crate::monitor::{
+    continuity_problem, InputProblem, InputQuality, ProblemLevel, RollingWindow, WindowConfig,
+};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use crate::ros::messages::std_msgs::Header;
@@ -79,7 +81,13 @@ pub struct Channel {
     pub last_error: Option<String>,
     /// Hop latencies (arrival of the last sample -> report built) [ms], newest last.
     pub latencies_ms: Vec<f64>,
+    /// Problems of this channel's input (bounded tally, see [`InputQuality`]).
+    pub quality: InputQuality,
 }
+
+/// Problems younger than this show in a channel's /diagnostics message and level [s]
+/// (older ones stay in the `input_*` counters).
+pub const PROBLEM_HOLD_S: f64 = 10.0;
 
 impl Channel {
     /// A new channel with `window_s` / `hop_s` windows.
@@ -96,16 +104,20 @@ impl Channel {
             failures: 0,
             last_error: None,
             latencies_ms: Vec::new(),
+            quality: InputQuality::default(),
         }
     }
 
     /// Appends a batch (samples in m/s^2, first at `stamp_s`); when a hop is due, runs
     /// the diagnosis at `rpm` and returns the messages to publish. `arrived` (wall-clock
     /// arrival of the batch) feeds the hop-latency figures; `None` records none (replay).
+    /// Stream problems (gap, rate change, duplicate or out-of-order stamp) and a due hop
+    /// without a fresh speed (`rpm` None) are counted in `quality` at `now_s`.
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
         arrived: Option<Instant>,
+        now_s: f64,
         stamp_s: f64,
         rate_hz: f64,
         samples: &[f64],
@@ -114,12 +126,21 @@ impl Channel {
         settings: &MonitorSettings,
         cache: &ExpectationCache,
     ) -> Option<HopOutput> {
-        if let Err(e) = self.window.push(stamp_s, rate_hz, samples) {
+        let appended = self.window.push(stamp_s, rate_hz, samples);
+        if let Some(problem) = continuity_problem(&appended, rate_hz) {
+            self.quality.record(problem, now_s);
+        }
+        if let Err(e) = appended {
             self.last_error = Some(e.to_string());
             return None;
         }
         let (end_s, block) = self.window.take_if_due()?;
-        let rpm = rpm.filter(|r| *r > 0.0)?;
+        let Some(rpm) = rpm else {
+            self.quality.record(InputProblem::SpeedMissing, now_s);
+            return None;
+        };
+        // a stopped shaft (0 r/min) is flagged where the speed arrives
+        let rpm = Some(rpm).filter(|r| *r > 0.0)?;
         let expectation = if settings.use_model {
             cache.get_or_request(
                 bearing,
@@ -234,8 +255,18 @@ impl Channel {
         Some((at(0.5), at(0.99), at(1.0)))
     }
 
-    /// The /diagnostics status of this channel: STALE when an input stopped.
-    pub fn status(&self, name: &str, stale: Option<&str>) -> DiagnosticStatus {
+    /// The /diagnostics status of this channel at `now_s`: STALE when an input stopped;
+    /// input problems of the last [`PROBLEM_HOLD_S`] (this channel's and the node's
+    /// `shared` ones) raise the level to WARN / ERROR and lead the message.
+    pub fn status(
+        &self,
+        name: &str,
+        stale: Option<&str>,
+        shared: &InputQuality,
+        now_s: f64,
+    ) -> DiagnosticStatus {
+        let mut quality = self.quality.clone();
+        quality.merge(shared);
         let (level, message) = match (stale, &self.last) {
             (Some(why), _) => (DiagnosticStatus::STALE, why.to_string()),
             (None, None) => (
@@ -243,6 +274,21 @@ impl Channel {
                 "waiting for the first full window".into(),
             ),
             (None, Some(r)) => (r.level, format!("{}: {}", r.fault, r.reason)),
+        };
+        let (level, message) = match quality.recent(now_s, PROBLEM_HOLD_S) {
+            Some((worst, problems)) => {
+                let floor = match worst {
+                    ProblemLevel::Warn => DiagnosticStatus::WARN,
+                    ProblemLevel::Error => DiagnosticStatus::ERROR,
+                };
+                let level = if level == DiagnosticStatus::STALE {
+                    level
+                } else {
+                    level.max(floor)
+                };
+                (level, format!("input problems: {problems} | {message}"))
+            }
+            None => (level, message),
         };
         let r = self.last.as_ref();
         let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
@@ -268,6 +314,9 @@ impl Channel {
         }
         if let Some(e) = &self.last_error {
             s = s.with_value("last_error", e);
+        }
+        for (key, value) in quality.key_values() {
+            s = s.with_value(&key, value);
         }
         s
     }

@@ -7,7 +7,10 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::bearing::Bearing;
-use crate::monitor::{vibration_scale, Freshness, ImuBatcher};
+use crate::monitor::{
+    check_assembled_batch, check_vibration_batch, BatchLimits, CheckedBatch, Freshness, ImuBatcher,
+    InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedUnit,
+};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::sensor_msgs::Imu;
@@ -29,6 +32,9 @@ pub struct MonitorCore {
     cache: ExpectationCache,
     bearing: Bearing,
     imu: ImuBatcher,
+    speed_filter: SpeedFilter,
+    /// Problems not tied to one channel (speed input, refused channels).
+    quality: InputQuality,
 }
 
 impl MonitorCore {
@@ -45,6 +51,8 @@ impl MonitorCore {
             cache,
             bearing,
             imu: ImuBatcher::default(),
+            speed_filter: SpeedFilter::default(),
+            quality: InputQuality::default(),
         })
     }
 
@@ -81,29 +89,22 @@ impl MonitorCore {
     }
 
     /// A VibrationBatch arrived at `now_s`; `arrived` (the wall-clock arrival, when the
-    /// hop latency is to be measured) is only used for the latency figures.
+    /// hop latency is to be measured) is only used for the latency figures. A batch that
+    /// fails the input checks is dropped and counted for /diagnostics.
     pub fn on_vibration(
         &mut self,
         m: &VibrationBatch,
         now_s: f64,
         arrived: Option<Instant>,
     ) -> Option<HopOutput> {
-        let k = match vibration_scale(&m.unit) {
-            Ok(k) => k,
-            Err(e) => {
-                eprintln!("warning: batch dropped: {e}");
-                return None;
-            }
-        };
-        let samples: Vec<f64> = m.samples.iter().map(|&x| f64::from(x) * k).collect();
-        if !samples.iter().all(|x| x.is_finite()) {
-            return None;
-        }
-        self.on_samples(
+        let stamp_s = m.header.stamp.to_seconds();
+        let limits = self.batch_limits();
+        let checked = check_vibration_batch(stamp_s, m.sample_rate, &m.unit, &m.samples, &limits);
+        self.on_checked(
             &m.header.frame_id,
-            m.header.stamp.to_seconds(),
+            stamp_s,
             m.sample_rate,
-            &samples,
+            checked,
             now_s,
             arrived,
         )
@@ -115,56 +116,106 @@ impl MonitorCore {
         let value = self.applied.imu_axis.pick((a.x, a.y, a.z));
         let n = self.applied.imu_batch_size;
         let b = self.imu.push(m.header.stamp.to_seconds(), value, n)?;
-        self.on_samples(
+        let limits = self.batch_limits();
+        let checked = check_assembled_batch(b.stamp_s, b.rate_hz, b.samples, &limits);
+        self.on_checked(
             &m.header.frame_id,
             b.stamp_s,
             b.rate_hz,
-            &b.samples,
+            checked,
             now_s,
             arrived,
         )
     }
 
-    /// A ShaftSpeed arrived at `now_s` (negative or non-finite speeds are ignored).
+    /// A ShaftSpeed arrived at `now_s`: NaN, negative, absurd and unconfirmed jumped
+    /// speeds are dropped and counted; 0 r/min is taken (analysis paused) and flagged.
     pub fn on_shaft_speed(&mut self, m: &ShaftSpeed, now_s: f64) {
-        if m.rpm.is_finite() && m.rpm >= 0.0 {
-            self.rpm = Some(m.rpm);
-            self.speed.arrived(now_s);
-        }
+        self.on_speed(m.rpm, SpeedUnit::Rpm, now_s);
     }
 
-    /// A Float64 speed in `speed_unit` arrived at `now_s`.
+    /// A Float64 speed in `speed_unit` arrived at `now_s` (checked as a ShaftSpeed).
     pub fn on_speed_f64(&mut self, m: &Float64, now_s: f64) {
-        match self.applied.speed_unit.to_rpm(m.data) {
-            Ok(rpm) => {
-                self.rpm = Some(rpm);
+        self.on_speed(m.data, self.applied.speed_unit, now_s);
+    }
+
+    fn on_speed(&mut self, value: f64, unit: SpeedUnit, now_s: f64) {
+        match self
+            .speed_filter
+            .check(value, unit, &SpeedLimits::default())
+        {
+            Ok(accepted) => {
+                self.rpm = Some(accepted.rpm);
                 self.speed.arrived(now_s);
+                if let Some(flag) = accepted.flag {
+                    self.quality.record(flag, now_s);
+                }
             }
-            Err(e) => eprintln!("warning: speed dropped: {e}"),
+            Err(problem) => self.quality.record(problem, now_s),
         }
     }
 
-    fn on_samples(
+    /// The tally of problems not tied to one channel (speed input, refused channels).
+    pub fn input_quality(&self) -> &InputQuality {
+        &self.quality
+    }
+
+    /// The tally of the channel `frame_id`, if it exists.
+    pub fn channel_quality(&self, frame_id: &str) -> Option<&InputQuality> {
+        self.channels.get(frame_id).map(|c| &c.quality)
+    }
+
+    fn batch_limits(&self) -> BatchLimits {
+        BatchLimits {
+            max_batch_samples: self.applied.max_batch_samples,
+            ..BatchLimits::default()
+        }
+    }
+
+    fn on_checked(
         &mut self,
         frame: &str,
         stamp_s: f64,
         rate: f64,
-        samples: &[f64],
+        checked: Result<CheckedBatch, InputProblem>,
         now_s: f64,
         arrived: Option<Instant>,
     ) -> Option<HopOutput> {
         self.vibration.arrived(now_s);
         let settings = &self.applied;
+        if !self.channels.contains_key(frame) && self.channels.len() >= settings.max_channels {
+            let problem = InputProblem::TooManyChannels {
+                frame_id: frame.chars().take(64).collect(),
+                limit: settings.max_channels,
+            };
+            self.quality.record(problem, now_s);
+            return None;
+        }
         let channel = self
             .channels
             .entry(frame.to_string())
             .or_insert_with(|| Channel::new(frame, settings));
+        let batch = match checked {
+            Ok(batch) => batch,
+            Err(problem) => {
+                channel.quality.record(problem, now_s);
+                return None;
+            }
+        };
+        for flag in batch.flags {
+            channel.quality.record(flag, now_s);
+        }
+        // a speed older than stale_timeout_s is not used: the hop is skipped and counted
+        let rpm = self
+            .rpm
+            .filter(|_| !self.speed.is_stale(now_s, settings.stale_timeout_s));
         channel.push(
             arrived,
+            now_s,
             stamp_s,
             rate,
-            samples,
-            self.rpm,
+            &batch.samples,
+            rpm,
             &self.bearing,
             settings,
             &self.cache,
@@ -188,10 +239,11 @@ impl MonitorCore {
         let mut status: Vec<_> = self
             .channels
             .values()
-            .map(|c| c.status(&name, stale))
+            .map(|c| c.status(&name, stale, &self.quality, now_s))
             .collect();
         if status.is_empty() {
-            status.push(Channel::new("", &self.applied).status(&name, stale));
+            let placeholder = Channel::new("", &self.applied);
+            status.push(placeholder.status(&name, stale, &self.quality, now_s));
         }
         DiagnosticArray::new(Header::new(stamp, ""), status)
     }

@@ -34,6 +34,8 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("stale_timeout_s", Double(2.0)),
         ("spectrum_max_bins", Integer(4096)),
         ("publish_spectrum", Boolean(true)),
+        ("max_batch_samples", Integer(65_536)),
+        ("max_channels", Integer(64)),
     ]
 }
 
@@ -57,6 +59,12 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         }
         ("imu_batch_size", Integer(n)) if !(16..=65_536).contains(n) => {
             Err(format!("imu_batch_size must be 16..=65536, got {n}"))
+        }
+        ("max_batch_samples", Integer(n)) if !(16..=1_048_576).contains(n) => {
+            Err(format!("max_batch_samples must be 16..=1048576, got {n}"))
+        }
+        ("max_channels", Integer(n)) if !(1..=1024).contains(n) => {
+            Err(format!("max_channels must be 1..=1024, got {n}"))
         }
         ("vibration_input", Str(s)) if !VIBRATION_INPUTS.contains(&s.as_str()) => Err(format!(
             "vibration_input must be one of {VIBRATION_INPUTS:?}, got {s:?}"
@@ -142,6 +150,10 @@ pub struct MonitorSettings {
     pub spectrum_max_bins: usize,
     /// Publish `spectrum`.
     pub publish_spectrum: bool,
+    /// Larger vibration batches are dropped.
+    pub max_batch_samples: usize,
+    /// Most vibration channels (frame ids); batches of further frames are dropped.
+    pub max_channels: usize,
 }
 
 impl Default for MonitorSettings {
@@ -165,6 +177,8 @@ impl Default for MonitorSettings {
             stale_timeout_s: 2.0,
             spectrum_max_bins: 4096,
             publish_spectrum: true,
+            max_batch_samples: 65_536,
+            max_channels: 64,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
@@ -206,6 +220,8 @@ impl MonitorSettings {
             ("stale_timeout_s", Double(v)) => self.stale_timeout_s = *v,
             ("spectrum_max_bins", Integer(n)) => self.spectrum_max_bins = (*n).max(64) as usize,
             ("publish_spectrum", Boolean(b)) => self.publish_spectrum = *b,
+            ("max_batch_samples", Integer(n)) => self.max_batch_samples = (*n).max(16) as usize,
+            ("max_channels", Integer(n)) => self.max_channels = (*n).max(1) as usize,
             _ => {}
         }
     }
