@@ -5,6 +5,7 @@
 
 pub mod mat_builder;
 pub mod mat_fixtures;
+pub mod ros_procs;
 
 use std::path::PathBuf;
 
