@@ -48,6 +48,7 @@ prev_ticks=$start_ticks prev_time=$start_time
 t=0
 while kill -0 "$loadgen" 2>/dev/null; do
     sleep 10
+    kill -0 "$loadgen" 2>/dev/null || break  # sample only while the load runs
     t=$((t + 10))
     now=$(date +%s.%N) ticks=$(cpu_ticks) rss=$(rss_kb)
     cpu=$(awk -v a="$prev_ticks" -v b="$ticks" -v s="$prev_time" -v e="$now" -v k="$tick" 'BEGIN {printf "%.0f", 100 * (b - a) / k / (e - s)}')
@@ -68,8 +69,10 @@ echo "soak: hops expected=$expected reported=$reported dropped=$((expected - rep
 grep -o 'msg="[^"]*"' "$log/watch.log" | tail -n 1 | sed 's/^/soak: last diagnostics /'
 echo "soak: monitor cpu_pct_mean=$mean_cpu peak_rss_mb=$((peak_kb / 1024))"
 half=$(( $(wc -l <"$log/rss.txt") / 2 ))
-growth=$(awk -v h="$half" 'NR == h + 1 {a = $2} {b = $2} END {printf "%.1f", (b - a) / 1024}' "$log/rss.txt")
+# growth: the highest RSS of the second half above the RSS at its start
+growth=$(awk -v h="$half" 'NR == h + 1 {a = $2} NR > h && $2 > m {m = $2} END {printf "%.1f", (m - a) / 1024}' "$log/rss.txt")
 echo "soak: rss growth over the second half: ${growth} MB (rss over time in $log/rss.txt)"
+echo "soak: rss_mb over time: $(awk '{printf "%ds:%.0f ", $1, $2 / 1024}' "$log/rss.txt")"
 grep -E '^loadgen done' "$log/loadgen.log" | sed 's/^/soak: /' || true
 if grep -q -E '^error|panicked' "$log/monitor.log"; then
     grep -E '^error|panicked' "$log/monitor.log" >&2

@@ -10,7 +10,8 @@
     #   Default (not set): the catalog geometry. (An empty YAML list has no ROS type, so leave it out.)
     window_s: 1.0                   # analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
     hop_s: 0.5                      # time between analyses [s], 0 < x <= 60
-    reliable: false                 # inputs: false = sensor-data QoS (REP-2003), true = reliable depth 10; start-up only
+    reliable: false                 # inputs: false = best effort (REP-2003 sensor data), true = reliable; start-up only
+    input_queue_depth: 64           # input history depth (keep last), >= the channels sharing `vibration`, 1..10000; start-up only
     vibration_input: "vibration_batch"  # vibration_batch (topic `vibration`) | imu (sensor_msgs/Imu on `imu`); start-up only
     imu_axis: "z"                   # x | y | z: linear_acceleration axis read from Imu
     imu_batch_size: 256             # Imu samples per batch (rate estimated from the stamps), 16..65536

@@ -236,3 +236,35 @@ fn a_reliable_subscriber_that_never_reads_does_not_stall_the_monitor() {
     let rss = peak_rss_mb(&mon);
     assert!(rss < 400.0, "peak RSS {rss:.0} MB");
 }
+
+#[test]
+fn invalid_parameters_at_start_are_a_clear_error_and_exit_1() {
+    require_netns();
+    for (param, named) in [
+        ("max_batch_samples:=0", "max_batch_samples"),
+        ("input_queue_depth:=0", "input_queue_depth"),
+        ("bearing:=NOPE-0000", "NOPE-0000"),
+        ("hop_s:=-1.0", "hop_s"),
+    ] {
+        let out = std::process::Command::new(MONITOR)
+            .args([
+                "--ros-args",
+                "--params-file",
+                "params/monitor.yaml",
+                "-p",
+                param,
+            ])
+            .env("ROS_DOMAIN_ID", "89")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("bearing_monitor runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{param}: {stderr}");
+        assert!(
+            stderr
+                .lines()
+                .any(|l| l.starts_with("error:") && l.contains(named)),
+            "{param}: no clear error naming {named}: {stderr}"
+        );
+    }
+}

@@ -115,10 +115,12 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
     let setup = NodeSetup::resolve("bearing_loadgen", ros, domain_id, &[], &|_, _| Ok(()))?;
     let (_context, mut node) =
         setup.create_node(Box::new(|_, _| Ok(())), Box::new(|_, _| Ok(())))?;
+    // all channels leave together: the writer's keep-last history must hold them all
+    // (with depth 5 all but the last 5 channels of each round are overwritten unsent)
     let vib_topic = node.create_topic(
         &setup.topic_name(ros, "vibration")?,
         VibrationBatch::type_name(),
-        &qos::sensor_data(),
+        &qos::best_effort(2 * spec.channels.max(qos::SENSOR_DATA_DEPTH)),
     )?;
     let vibration = node.create_publisher::<VibrationBatch>(&vib_topic, None)?;
     let speed_topic = node.create_topic(

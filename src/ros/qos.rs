@@ -19,12 +19,18 @@ pub const DEFAULT_DEPTH: usize = 10;
 /// REP-2003 sensor data: best effort, keep last 5, volatile (rclpy's
 /// `qos_profile_sensor_data`). For vibration batches and shaft speed.
 pub fn sensor_data() -> QosProfile {
+    best_effort(SENSOR_DATA_DEPTH)
+}
+
+/// Best effort, keep last `depth`, volatile: the sensor-data profile with a deeper
+/// history. History depth is local to a reader (it does not take part in matching), and
+/// a no-key topic is one instance: a reader of `n` channels on one topic that arrive
+/// together needs `depth >= n`, or all but the last `depth` of each burst are lost.
+pub fn best_effort(depth: usize) -> QosProfile {
     QosProfile::subscription_default()
         .reliability_best_effort()
         .durability(Durability::Volatile)
-        .history(History::KeepLast {
-            depth: SENSOR_DATA_DEPTH,
-        })
+        .history(History::KeepLast { depth })
 }
 
 /// Reliable, keep last `depth`, volatile: rclpy's default profile for `depth` = 10.

@@ -77,12 +77,16 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         })
     };
     let (_context, mut node) = setup.create_node(Box::new(validate), on_set)?;
+    // Inputs: keep last `input_queue_depth` (>= the channels sharing the topic, see
+    // qos::best_effort); what arrives while the monitor is busy beyond that is shed by
+    // DDS and seen as a gap.
     let input_qos = if start.reliable {
-        qos::reliable(qos::DEFAULT_DEPTH)
+        qos::reliable(start.input_queue_depth)
     } else {
-        qos::sensor_data()
+        qos::best_effort(start.input_queue_depth)
     };
-    let out_qos = qos::reliable(qos::DEFAULT_DEPTH);
+    // every channel's hop can fall due at once: keep them all until sent
+    let out_qos = qos::reliable(qos::DEFAULT_DEPTH.max(2 * start.max_channels));
 
     let severity_pub =
         publisher::<FaultSeverity>(&mut node, &setup, ros, "fault_severity", &out_qos)?;

@@ -36,6 +36,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("publish_spectrum", Boolean(true)),
         ("max_batch_samples", Integer(65_536)),
         ("max_channels", Integer(64)),
+        ("input_queue_depth", Integer(64)),
     ]
 }
 
@@ -66,14 +67,21 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("max_channels", Integer(n)) if !(1..=1024).contains(n) => {
             Err(format!("max_channels must be 1..=1024, got {n}"))
         }
+        ("input_queue_depth", Integer(n)) if !(1..=10_000).contains(n) => {
+            Err(format!("input_queue_depth must be 1..=10000, got {n}"))
+        }
         ("vibration_input", Str(s)) if !VIBRATION_INPUTS.contains(&s.as_str()) => Err(format!(
             "vibration_input must be one of {VIBRATION_INPUTS:?}, got {s:?}"
         )),
         ("speed_input", Str(s)) if !SPEED_INPUTS.contains(&s.as_str()) => Err(format!(
             "speed_input must be one of {SPEED_INPUTS:?}, got {s:?}"
         )),
-        ("imu_axis", Str(s)) => ImuAxis::parse(s).map(|_| ()).map_err(|e| e.to_string()),
-        ("speed_unit", Str(s)) => SpeedUnit::parse(s).map(|_| ()).map_err(|e| e.to_string()),
+        ("imu_axis", Str(s)) => ImuAxis::parse(s)
+            .map(|_| ())
+            .map_err(|e| format!("{name}: {e}")),
+        ("speed_unit", Str(s)) => SpeedUnit::parse(s)
+            .map(|_| ())
+            .map_err(|e| format!("{name}: {e}")),
         _ => Ok(()),
     }
 }
@@ -154,6 +162,8 @@ pub struct MonitorSettings {
     pub max_batch_samples: usize,
     /// Most vibration channels (frame ids); batches of further frames are dropped.
     pub max_channels: usize,
+    /// History depth of the input readers (start-up only).
+    pub input_queue_depth: usize,
 }
 
 impl Default for MonitorSettings {
@@ -179,6 +189,7 @@ impl Default for MonitorSettings {
             publish_spectrum: true,
             max_batch_samples: 65_536,
             max_channels: 64,
+            input_queue_depth: 64,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
@@ -222,6 +233,7 @@ impl MonitorSettings {
             ("publish_spectrum", Boolean(b)) => self.publish_spectrum = *b,
             ("max_batch_samples", Integer(n)) => self.max_batch_samples = (*n).max(16) as usize,
             ("max_channels", Integer(n)) => self.max_channels = (*n).max(1) as usize,
+            ("input_queue_depth", Integer(n)) => self.input_queue_depth = (*n).max(1) as usize,
             _ => {}
         }
     }
@@ -249,5 +261,45 @@ mod tests {
         assert!(resolve_bearing("SKF-6205", &[9.5, 7.94e-3, 39.04e-3, 0.0]).is_err());
         assert!(resolve_bearing("SKF-6205", &[9.0, 50e-3, 39.04e-3, 0.0]).is_err());
         assert_eq!(s.speed_unit, SpeedUnit::Hz);
+    }
+
+    #[test]
+    fn every_parameter_with_an_invalid_value_has_a_refusal() {
+        use ParameterValue::{DoubleArray, Integer, String as Str};
+        let d = ParameterValue::Double;
+        let refused: Vec<(&str, ParameterValue)> = vec![
+            ("bearing", Str("NOPE-1".into())),
+            ("bearing_geometry", DoubleArray(vec![9.0])),
+            ("window_s", d(0.0)),
+            ("hop_s", d(-1.0)),
+            ("vibration_input", Str("can_bus".into())),
+            ("imu_axis", Str("w".into())),
+            ("imu_batch_size", Integer(1)),
+            ("speed_input", Str("encoder".into())),
+            ("speed_unit", Str("deg/s".into())),
+            ("load_n", d(f64::NAN)),
+            ("model_speed_bin_rpm", d(0.0)),
+            ("model_load_bin_n", d(-5.0)),
+            ("diagnostics_rate_hz", d(1e6)),
+            ("stale_timeout_s", d(f64::INFINITY)),
+            ("spectrum_max_bins", Integer(1 << 20)),
+            ("max_batch_samples", Integer(0)),
+            ("max_channels", Integer(0)),
+            ("input_queue_depth", Integer(-3)),
+        ];
+        for (name, value) in &refused {
+            let reason = validate(name, value).expect_err(name);
+            let named = reason.contains(name) || (*name == "bearing" && reason.contains("NOPE-1"));
+            assert!(named, "{name}: the reason does not name it: {reason}");
+        }
+        // booleans have no invalid value (a wrong type is refused by NodeSetup); every
+        // other parameter must be in the table above
+        for (name, value) in declared() {
+            let covered = refused.iter().any(|(n, _)| *n == name);
+            assert!(
+                covered || matches!(value, ParameterValue::Boolean(_)),
+                "{name} has no refusal test"
+            );
+        }
     }
 }
