@@ -20,7 +20,7 @@ shift
 mkdir -p "$ks/public" "$ks/private" "$ks/enclaves"
 ca_key="$ks/private/ca.key.pem" ca_cert="$ks/public/ca.cert.pem"
 if [[ ! -f "$ca_key" ]]; then
-    openssl ecparam -name prime256v1 -genkey -noout -out "$ca_key"
+    openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$ca_key"
     openssl req -new -x509 -sha256 -key "$ca_key" -out "$ca_cert" -days 3650 -subj "/CN=bearing_monitor_test_ca"
 fi
 cat >"$ks/enclaves/governance.xml" <<'EOF'
@@ -54,7 +54,7 @@ sign "$ks/enclaves/governance.xml" "$ks/enclaves/governance.p7s"
 for enclave in "$@"; do
     dir="$ks/enclaves${enclave}"
     mkdir -p "$dir"
-    openssl ecparam -name prime256v1 -genkey -noout -out "$dir/key.pem"
+    openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$dir/key.pem"  # PKCS#8, as sros2 writes (RustDDS reads only PKCS#8)
     openssl req -new -sha256 -key "$dir/key.pem" -out "$dir/req.csr" -subj "/CN=${enclave//\//\\/}"
     openssl x509 -req -sha256 -in "$dir/req.csr" -CA "$ca_cert" -CAkey "$ca_key" -CAcreateserial \
         -out "$dir/cert.pem" -days 3650 2>/dev/null
