@@ -182,21 +182,29 @@ fn monitor_killed_and_restarted_comes_back_with_its_parameters() {
 fn a_burst_at_ten_times_real_time_is_shed_not_queued() {
     require_netns();
     let mut mon = monitor(87, &[]);
-    // 100 s of signal in about 10 s
-    let _gen = loadgen(87, &["--duration-s", "100", "--speedup", "10"]);
+    // 8 channels, 100 s of signal in about 10 s: 80x the work of one real-time channel
+    let _gen = loadgen(
+        87,
+        &["--channels", "8", "--duration-s", "100", "--speedup", "10"],
+    );
     let lines = watch(87, 16.0);
     assert!(alive(&mut mon), "the monitor died in the burst");
     let reports = severities(&lines).len();
-    // 100 s at hop 0.5 s would be 199 hops; what the monitor cannot analyse in time is
-    // shed (by the DDS keep-last-5 sensor-data reader, then seen as gaps), never queued
+    // 8 x 199 hops in 100 s of signal; what the monitor cannot analyse in time is shed
+    // (overwritten in the keep-last input history, then seen as gaps), never queued
+    let hops = 8 * 199;
     assert!(
-        reports >= 10,
+        reports >= 20,
         "only {reports} reports in the burst: {lines:?}"
     );
-    assert!(reports <= 199, "more reports than hops: {reports}");
+    assert!(reports <= hops, "more reports than hops: {reports}");
+    let shed = diagnostics(&lines)
+        .iter()
+        .filter_map(|l| l.quoted("msg"))
+        .any(|m| m.contains("gap in the stream"));
     let rss = peak_rss_mb(&mon);
     assert!(rss < 400.0, "peak RSS {rss:.0} MB in the burst");
-    eprintln!("burst: {reports} of 199 hops reported, peak RSS {rss:.0} MB");
+    eprintln!("burst: {reports} of {hops} hops reported, gaps named: {shed}, peak RSS {rss:.0} MB");
 }
 
 #[test]

@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use futures::StreamExt as _;
-use ros2_client::{Node, ParameterValue};
+use ros2_client::Node;
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
@@ -26,8 +26,9 @@ use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
     DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
 };
-use crate::ros::node::NodeSetup;
+use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
+use crate::ros::reports;
 
 use self::core::MonitorCore;
 use expectations::ExpectationCache;
@@ -55,28 +56,19 @@ impl State {
 }
 
 /// Runs the monitor node until the process is stopped. `args` are the parsed ROS
-/// arguments; `domain_id` from ROS_DOMAIN_ID.
-pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
+/// arguments; `domain_id` from ROS_DOMAIN_ID. With `json`, every published
+/// FaultSeverity is also printed to stdout as one JSON line
+/// ([`reports::fault_severity_json`]), each DiagnosticSpectrum as a summary line
+/// ([`reports::diagnostic_spectrum_summary_json`]).
+pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
     let declared = declared();
     let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
     setup.warn_ignored_overrides();
-    let mut start = MonitorSettings::default();
-    for (name, value) in &setup.parameters {
-        start.apply(name, value);
-    }
+    let start: MonitorSettings = setup.start_settings();
     let core = MonitorCore::new(start.clone(), ExpectationCache::start())
         .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     let settings = Arc::new(Mutex::new(start.clone()));
-    let on_set = {
-        let settings = Arc::clone(&settings);
-        Box::new(move |name: &str, value: &ParameterValue| {
-            if let Ok(mut s) = settings.lock() {
-                s.apply(name, value);
-            }
-            Ok(())
-        })
-    };
-    let (_context, mut node) = setup.create_node(Box::new(validate), on_set)?;
+    let (_context, mut node) = setup.create_node(Box::new(validate), apply_to_shared(&settings))?;
     // Inputs: keep last `input_queue_depth` (>= the channels sharing the topic, see
     // qos::best_effort); what arrives while the monitor is busy beyond that is shed by
     // DDS and seen as a gap.
@@ -134,6 +126,12 @@ pub fn run(ros: &RosArgs, domain_id: u16) -> anyhow::Result<()> {
         let spectrum_pub = Rc::new(spectrum_pub);
         move |out: Option<analysis::HopOutput>| {
             if let Some(out) = out {
+                if json {
+                    println!("{}", reports::fault_severity_json(&out.severity));
+                    for s in &out.spectra {
+                        println!("{}", reports::diagnostic_spectrum_summary_json(s));
+                    }
+                }
                 if let Err(e) = severity_pub.publish(out.severity) {
                     eprintln!("warning: FaultSeverity not sent: {e:?}");
                 }
