@@ -22,10 +22,11 @@ use bearing_monitor::bearing::{fault_frequencies, Catalog};
 use bearing_monitor::dsp::{amplitude_spectrum, Window};
 use bearing_monitor::ros::args::parse_ros_args;
 use bearing_monitor::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use bearing_monitor::ros::endpoints::{announce_ready, publisher, subscription};
 use bearing_monitor::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{
-    DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
+    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch,
 };
 use bearing_monitor::ros::node::{domain_id_from, NodeSetup};
 use bearing_monitor::ros::qos;
@@ -149,44 +150,37 @@ fn run() -> anyhow::Result<()> {
     let started = Instant::now();
     let (_context, mut node) = setup.create_node(Box::new(validate), on_set)?;
 
-    let vibration_topic = node.create_topic(
-        &setup.topic_name(&ros, "vibration")?,
-        VibrationBatch::type_name(),
-        &qos::sensor_data(),
-    )?;
-    let vibration = node.create_publisher::<VibrationBatch>(&vibration_topic, None)?;
-    let diagnostics_topic = node.create_topic(
-        &setup.topic_name(&ros, DIAGNOSTICS_TOPIC)?,
-        DiagnosticArray::type_name(),
+    let vibration =
+        publisher::<VibrationBatch>(&mut node, &setup, &ros, "vibration", &qos::sensor_data())?;
+    let diagnostics = publisher::<DiagnosticArray>(
+        &mut node,
+        &setup,
+        &ros,
+        DIAGNOSTICS_TOPIC,
         &qos::diagnostics(),
     )?;
-    let diagnostics = node.create_publisher::<DiagnosticArray>(&diagnostics_topic, None)?;
-    let speed_topic = node.create_topic(
-        &setup.topic_name(&ros, "shaft_speed")?,
-        ShaftSpeed::type_name(),
-        &qos::sensor_data(),
-    )?;
-    let speed = node.create_subscription::<ShaftSpeed>(&speed_topic, None)?;
-    let severity_topic = node.create_topic(
-        &setup.topic_name(&ros, "fault_severity")?,
-        FaultSeverity::type_name(),
+    let speed =
+        subscription::<ShaftSpeed>(&mut node, &setup, &ros, "shaft_speed", &qos::sensor_data())?;
+    let severity = publisher::<FaultSeverity>(
+        &mut node,
+        &setup,
+        &ros,
+        "fault_severity",
         &qos::reliable(qos::DEFAULT_DEPTH),
     )?;
-    let severity = node.create_publisher::<FaultSeverity>(&severity_topic, None)?;
-    let spectrum_topic = node.create_topic(
-        &setup.topic_name(&ros, "diagnostic_spectrum")?,
-        DiagnosticSpectrum::type_name(),
+    let spectrum = publisher::<DiagnosticSpectrum>(
+        &mut node,
+        &setup,
+        &ros,
+        "diagnostic_spectrum",
         &qos::reliable(qos::DEFAULT_DEPTH),
     )?;
-    let spectrum = node.create_publisher::<DiagnosticSpectrum>(&spectrum_topic, None)?;
 
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
-    println!(
-        "ready node={} domain={} after_ms={}",
-        node.fully_qualified_name(),
-        node.domain_id(),
-        started.elapsed().as_millis()
+    announce_ready(
+        &node,
+        &format!("after_ms={}", started.elapsed().as_millis()),
     );
 
     let last_rpm: Arc<Mutex<Option<f64>>> = Arc::new(Mutex::new(None));

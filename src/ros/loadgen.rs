@@ -9,9 +9,10 @@ use std::time::{Duration, Instant};
 use crate::bearing::{fault_frequencies, Catalog};
 use crate::dsp::synthetic;
 use crate::ros::args::RosArgs;
+use crate::ros::endpoints::{announce_ready, publisher};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{ShaftSpeed, VibrationBatch};
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
 
@@ -117,25 +118,18 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
         setup.create_node(Box::new(|_, _| Ok(())), Box::new(|_, _| Ok(())))?;
     // all channels leave together: the writer's keep-last history must hold them all
     // (with depth 5 all but the last 5 channels of each round are overwritten unsent)
-    let vib_topic = node.create_topic(
-        &setup.topic_name(ros, "vibration")?,
-        VibrationBatch::type_name(),
+    let vibration = publisher::<VibrationBatch>(
+        &mut node,
+        &setup,
+        ros,
+        "vibration",
         &qos::best_effort(2 * spec.channels.max(qos::SENSOR_DATA_DEPTH)),
     )?;
-    let vibration = node.create_publisher::<VibrationBatch>(&vib_topic, None)?;
-    let speed_topic = node.create_topic(
-        &setup.topic_name(ros, "shaft_speed")?,
-        ShaftSpeed::type_name(),
-        &qos::sensor_data(),
-    )?;
-    let speed = node.create_publisher::<ShaftSpeed>(&speed_topic, None)?;
+    let speed =
+        publisher::<ShaftSpeed>(&mut node, &setup, ros, "shaft_speed", &qos::sensor_data())?;
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
-    println!(
-        "ready node={} domain={}",
-        node.fully_qualified_name(),
-        node.domain_id()
-    );
+    announce_ready(&node, "");
 
     let fs = spec.sample_rate;
     let n = spec.batch_size.max(1);

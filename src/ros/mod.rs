@@ -14,6 +14,7 @@
 pub mod args;
 pub mod bag;
 pub mod diagnostics;
+pub mod endpoints;
 pub mod loadgen;
 pub mod messages;
 pub mod monitor_node;

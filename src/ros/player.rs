@@ -4,13 +4,13 @@
 
 use std::time::{Duration, Instant};
 
-use anyhow::Context as _;
 use ros2_client::{Node, Publisher};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::ros::args::RosArgs;
 use crate::ros::bag::{Bag, BagMessage, BagTopic};
+use crate::ros::endpoints::{announce_ready, publisher};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::rosgraph_msgs::Clock;
@@ -46,11 +46,7 @@ fn typed<M: RosMessage + Serialize + DeserializeOwned + std::fmt::Debug + 'stati
         .first()
         .map(|q| q.profile())
         .unwrap_or_else(|| qos::reliable(qos::DEFAULT_DEPTH));
-    let name = setup.topic_name(ros, &topic.name)?;
-    let t = node
-        .create_topic(&name, M::type_name(), &profile)
-        .with_context(|| format!("topic {}", topic.name))?;
-    let publisher: Publisher<M> = node.create_publisher(&t, None)?;
+    let publisher: Publisher<M> = publisher(node, setup, ros, &topic.name, &profile)?;
     Ok(Box::new(move |bag, m| {
         let msg: M = bag.decode(m).map_err(|e| e.to_string())?;
         publisher.publish(msg).map_err(|e| format!("{e:?}"))
@@ -114,20 +110,10 @@ pub fn run(
         }
         publishers.push(p);
     }
-    let clock_topic = node.create_topic(
-        &setup.topic_name(ros, "/clock")?,
-        Clock::type_name(),
-        &qos::clock(),
-    )?;
-    let clock = node.create_publisher::<Clock>(&clock_topic, None)?;
+    let clock = publisher::<Clock>(&mut node, &setup, ros, "/clock", &qos::clock())?;
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
-    println!(
-        "ready node={} domain={} messages={}",
-        node.fully_qualified_name(),
-        node.domain_id(),
-        bag.messages.len()
-    );
+    announce_ready(&node, &format!("messages={}", bag.messages.len()));
     let publish_clock = |ns: u64| {
         let msg = Clock {
             clock: Time::from_nanos(ns as i64),

@@ -11,8 +11,9 @@ use futures::StreamExt as _;
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use crate::ros::endpoints::subscription;
 use crate::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
-use crate::ros::messages::{FaultSeverity, RosMessage};
+use crate::ros::messages::FaultSeverity;
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
 
@@ -41,18 +42,20 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
     let setup = NodeSetup::resolve("bearing_watch", ros, domain_id, &[], &|_, _| Ok(()))?;
     let (_context, mut node) =
         setup.create_node(Box::new(|_, _| Ok(())), Box::new(|_, _| Ok(())))?;
-    let sev_topic = node.create_topic(
-        &setup.topic_name(ros, "fault_severity")?,
-        FaultSeverity::type_name(),
+    let sev = subscription::<FaultSeverity>(
+        &mut node,
+        &setup,
+        ros,
+        "fault_severity",
         &qos::reliable(qos::DEFAULT_DEPTH),
     )?;
-    let sev = node.create_subscription::<FaultSeverity>(&sev_topic, None)?;
-    let diag_topic = node.create_topic(
-        &setup.topic_name(ros, DIAGNOSTICS_TOPIC)?,
-        DiagnosticArray::type_name(),
+    let diag = subscription::<DiagnosticArray>(
+        &mut node,
+        &setup,
+        ros,
+        DIAGNOSTICS_TOPIC,
         &qos::diagnostics(),
     )?;
-    let diag = node.create_subscription::<DiagnosticArray>(&diag_topic, None)?;
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
     let started = Instant::now();

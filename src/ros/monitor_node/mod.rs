@@ -16,20 +16,18 @@ use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use anyhow::Context as _;
 use futures::StreamExt as _;
 use ros2_client::{Node, ParameterValue};
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
+use crate::ros::endpoints::{announce_ready, publisher, subscription};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::rosgraph_msgs::Clock;
 use crate::ros::messages::sensor_msgs::Imu;
 use crate::ros::messages::std_msgs::Float64;
-use crate::ros::messages::{
-    DiagnosticSpectrum, FaultSeverity, RosMessage, ShaftSpeed, VibrationBatch,
-};
+use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch};
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 use crate::ros::reports;
@@ -116,12 +114,13 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
     // uses builtin_interfaces/Time, which a ROS /clock publisher never matches)
     let sim_time = setup.parameters.get("use_sim_time") == Some(&ParameterValue::Boolean(true));
     let clock_sub = if sim_time {
-        let topic = node.create_topic(
-            &setup.topic_name(ros, "/clock")?,
-            Clock::type_name(),
+        Some(subscription::<Clock>(
+            &mut node,
+            &setup,
+            ros,
+            "/clock",
             &qos::clock(),
-        )?;
-        Some(node.create_subscription::<Clock>(&topic, None)?)
+        )?)
     } else {
         None
     };
@@ -131,26 +130,36 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
         started: Instant::now(),
         sim_clock_ns: sim_time.then_some(None),
     }));
-    let speed_name = setup.topic_name(ros, "shaft_speed")?;
     let (mut imu_sub, mut vib_sub, mut f64_sub, mut speed_sub) = (None, None, None, None);
     if start.vibration_input == "imu" {
-        let topic =
-            node.create_topic(&setup.topic_name(ros, "imu")?, Imu::type_name(), &input_qos)?;
-        imu_sub = Some(node.create_subscription::<Imu>(&topic, None)?);
+        imu_sub = Some(subscription::<Imu>(
+            &mut node, &setup, ros, "imu", &input_qos,
+        )?);
     } else {
-        let topic = node.create_topic(
-            &setup.topic_name(ros, "vibration")?,
-            VibrationBatch::type_name(),
+        vib_sub = Some(subscription::<VibrationBatch>(
+            &mut node,
+            &setup,
+            ros,
+            "vibration",
             &input_qos,
-        )?;
-        vib_sub = Some(node.create_subscription::<VibrationBatch>(&topic, None)?);
+        )?);
     }
     if start.speed_input == "float64" {
-        let topic = node.create_topic(&speed_name, Float64::type_name(), &input_qos)?;
-        f64_sub = Some(node.create_subscription::<Float64>(&topic, None)?);
+        f64_sub = Some(subscription::<Float64>(
+            &mut node,
+            &setup,
+            ros,
+            "shaft_speed",
+            &input_qos,
+        )?);
     } else {
-        let topic = node.create_topic(&speed_name, ShaftSpeed::type_name(), &input_qos)?;
-        speed_sub = Some(node.create_subscription::<ShaftSpeed>(&topic, None)?);
+        speed_sub = Some(subscription::<ShaftSpeed>(
+            &mut node,
+            &setup,
+            ros,
+            "shaft_speed",
+            &input_qos,
+        )?);
     }
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
@@ -260,11 +269,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
             .detach();
     }
 
-    println!(
-        "ready node={} domain={}",
-        node.fully_qualified_name(),
-        node.domain_id()
-    );
+    announce_ready(&node, "");
     let node_name = setup.name.clone();
     let diagnostics_loop = async {
         loop {
@@ -283,17 +288,4 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
         }
     };
     smol::block_on(executor.run(diagnostics_loop))
-}
-
-fn publisher<M: RosMessage + serde::Serialize>(
-    node: &mut Node,
-    setup: &NodeSetup,
-    ros: &RosArgs,
-    name: &str,
-    qos: &ros2_client::QosProfile,
-) -> anyhow::Result<ros2_client::Publisher<M>> {
-    let topic = node
-        .create_topic(&setup.topic_name(ros, name)?, M::type_name(), qos)
-        .with_context(|| format!("topic {name}"))?;
-    Ok(node.create_publisher::<M>(&topic, None)?)
 }

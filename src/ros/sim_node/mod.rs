@@ -15,9 +15,10 @@ use ros2_client::ParameterValue;
 use crate::bearing::Catalog;
 use crate::model::{DefectSpec, HousingParams, ModelConfig, ModelKind, Simulation};
 use crate::ros::args::RosArgs;
+use crate::ros::endpoints::{announce_ready, publisher};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{RosMessage, ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{ShaftSpeed, VibrationBatch};
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 
@@ -57,25 +58,13 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         }
     });
     let (_context, mut node) = setup.create_node(validator, apply_to_shared(&settings))?;
-    let vib_topic = node.create_topic(
-        &setup.topic_name(ros, "vibration")?,
-        VibrationBatch::type_name(),
-        &qos::sensor_data(),
-    )?;
-    let vibration = node.create_publisher::<VibrationBatch>(&vib_topic, None)?;
-    let speed_topic = node.create_topic(
-        &setup.topic_name(ros, "shaft_speed")?,
-        ShaftSpeed::type_name(),
-        &qos::sensor_data(),
-    )?;
-    let speed = node.create_publisher::<ShaftSpeed>(&speed_topic, None)?;
+    let vibration =
+        publisher::<VibrationBatch>(&mut node, &setup, ros, "vibration", &qos::sensor_data())?;
+    let speed =
+        publisher::<ShaftSpeed>(&mut node, &setup, ros, "shaft_speed", &qos::sensor_data())?;
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
-    println!(
-        "ready node={} domain={}",
-        node.fully_qualified_name(),
-        node.domain_id()
-    );
+    announce_ready(&node, "");
 
     let fs = start.sample_rate;
     let publish = async {
