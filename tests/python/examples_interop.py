@@ -24,6 +24,7 @@ import sys
 import time
 
 from PIL import Image
+from checklist import Checklist  # tests/python/checklist.py
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(HERE, "..", "..", "examples", "rclpy")
@@ -52,12 +53,7 @@ def main():
     ap.add_argument("--png", required=True, help="where the plotter writes")
     ap.add_argument("--timeout", type=float, default=30.0)
     args = ap.parse_args()
-    results = []
-
-    def check(name, ok, detail=""):
-        results.append(bool(ok))
-        print(f"{'ok  ' if ok else 'FAIL'} {name}{': ' + str(detail) if detail else ''}", flush=True)
-        return ok
+    check = Checklist()
 
     py = sys.executable
     printer = [py, os.path.join(EXAMPLES, "print_diagnostics.py"), "--ns", args.ns]
@@ -133,9 +129,7 @@ def main():
         printed = re.findall(r"wrote .*", run.stdout)
         print(f"     {printed[0] if printed else ''}", flush=True)
 
-    passed = sum(results)
-    print(f"examples_interop: {passed} passed, {len(results) - passed} failed", flush=True)
-    return 0 if all(results) else 1
+    return check.summary("examples_interop")
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ from bearing_monitor_msgs.msg import DiagnosticSpectrum, FaultSeverity
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
+from checklist import Checklist  # tests/python/checklist.py
 
 
 def main():
@@ -27,12 +28,7 @@ def main():
     ap.add_argument("--ns", default="/test")
     ap.add_argument("--timeout", type=float, default=30.0)
     args = ap.parse_args()
-    results = []
-
-    def check(name, ok, detail=""):
-        results.append(bool(ok))
-        print(f"{'ok  ' if ok else 'FAIL'} {name}{': ' + str(detail) if detail else ''}", flush=True)
-        return ok
+    check = Checklist()
 
     rclpy.init()
     node = Node("monitor_peer")
@@ -114,11 +110,9 @@ def main():
     fixed = set_param("bearing_sim", "sample_rate", double(12000.0))
     check("sim sample_rate (start-up only) refused", fixed is not None and not fixed.successful, fixed and fixed.reason)
 
-    passed = sum(results)
-    print(f"monitor_interop: {passed} passed, {len(results) - passed} failed", flush=True)
     node.destroy_node()
     rclpy.shutdown()
-    return 0 if all(results) else 1
+    return check.summary("monitor_interop")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from bearing_monitor_msgs.msg import DiagnosticSpectrum, FaultSeverity
 from diagnostic_msgs.msg import DiagnosticArray
+from checklist import Checklist  # tests/python/checklist.py
 
 MONITOR_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -89,12 +90,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--hop-s", type=float, default=0.5)
     args = ap.parse_args()
-    results = []
-
-    def check(name, ok, detail=""):
-        results.append(bool(ok))
-        print(f"{'ok  ' if ok else 'FAIL'} {name}{': ' + str(detail) if detail else ''}", flush=True)
-        return ok
+    check = Checklist()
 
     rclpy.init()
     node = Node("monitor_json_peer")
@@ -197,9 +193,7 @@ def main():
     check("/diagnostics agrees with the JSON report of its hop (fault, level, confidence, rpm, bpfi)",
           checked and not status_errors, status_errors[:2])
 
-    passed = sum(results)
-    print(f"monitor_json_interop: {passed} passed, {len(results) - passed} failed", flush=True)
-    return 0 if all(results) else 1
+    return check.summary("monitor_json_interop")
 
 
 if __name__ == "__main__":
