@@ -216,6 +216,23 @@ fn replay_lines(dir: &std::path::Path) -> (Vec<String>, Vec<FaultSeverity>) {
     (lines, reports)
 }
 
+/// Every report names inner race or (the conservative diagnosis) `none`, never another
+/// family, and at least `min_inner` of them name inner race.
+fn assert_inner_race(reports: &[FaultSeverity], min_inner: usize) {
+    let wrong: Vec<&str> = reports
+        .iter()
+        .map(|r| r.fault.as_str())
+        .filter(|f| !matches!(*f, "inner_race" | "none"))
+        .collect();
+    assert!(wrong.is_empty(), "wrong families: {wrong:?}");
+    let inner = reports.iter().filter(|r| r.fault == "inner_race").count();
+    assert!(
+        inner >= min_inner,
+        "{inner} of {} hops inner race (want >= {min_inner})",
+        reports.len()
+    );
+}
+
 #[test]
 fn replay_of_a_simulated_bag_names_inner_race_the_same_way_twice() {
     let tmp = TempDir::new("sim");
@@ -225,19 +242,8 @@ fn replay_of_a_simulated_bag_names_inner_race_the_same_way_twice() {
     let (second, _) = replay_lines(&dir);
     assert!(first.len() >= 5, "{} reports", first.len());
     assert_eq!(first, second, "two replays of one bag differ");
-    // the conservative diagnosis may say `none` on a hop, never another family
-    let inner = reports.iter().filter(|r| r.fault == "inner_race").count();
-    let wrong: Vec<&str> = reports
-        .iter()
-        .map(|r| r.fault.as_str())
-        .filter(|f| !matches!(*f, "inner_race" | "none"))
-        .collect();
-    assert!(wrong.is_empty(), "wrong families: {wrong:?}");
-    assert!(
-        inner * 2 > reports.len(),
-        "{inner} of {} hops inner race",
-        reports.len()
-    );
+    // a 4 s simulation: a few hops may say `none`; most name inner race
+    assert_inner_race(&reports, reports.len() / 2 + 1);
     // stamps are bag time: the end of each window, after the bag's start
     let t0 = 1_700_000_000.0;
     assert!(reports
@@ -314,17 +320,5 @@ fn cwru_105_bag_keeps_the_samples_and_replays_as_inner_race() {
     let want: Vec<f32> = de.samples.iter().map(|&x| x as f32).collect();
     assert_eq!(samples, want);
     let (_, reports) = replay_lines(&dir);
-    // the conservative diagnosis may say `none` on a hop, never another family
-    let inner = reports.iter().filter(|r| r.fault == "inner_race").count();
-    let wrong: Vec<&str> = reports
-        .iter()
-        .map(|r| r.fault.as_str())
-        .filter(|f| !matches!(*f, "inner_race" | "none"))
-        .collect();
-    assert!(wrong.is_empty(), "wrong families: {wrong:?}");
-    assert!(
-        inner * 2 > reports.len(),
-        "{inner} of {} hops inner race",
-        reports.len()
-    );
+    assert_inner_race(&reports, (reports.len() * 8).div_ceil(10));
 }

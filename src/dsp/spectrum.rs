@@ -181,6 +181,26 @@ mod tests {
     }
 
     #[test]
+    fn dc_and_nyquist_are_not_doubled_but_other_bins_are() {
+        // 3 + 2 (-1)^i + a bin-centred tone of 1.5: DC 3, Nyquist 2, the tone 1.5
+        let (n, fs) = (64, 64.0);
+        let x: Vec<f64> = tone(n, fs, 8.0, 1.5)
+            .iter()
+            .enumerate()
+            .map(|(i, t)| 3.0 + if i % 2 == 0 { 2.0 } else { -2.0 } + t)
+            .collect();
+        let s = amplitude_spectrum(&x, fs, Window::Rectangular).unwrap();
+        let welch = super::super::welch::welch(&x, fs, n, 0.0, Window::Rectangular).unwrap();
+        // Welch removes each segment's mean (constant detrend): its DC bin is 0
+        for (spectrum, dc) in [(&s, 3.0), (&welch, 0.0)] {
+            let v = &spectrum.values;
+            assert!((v[0] - dc).abs() < 1e-9, "DC {}", v[0]);
+            assert!((v[n / 2] - 2.0).abs() < 1e-9, "Nyquist {}", v[n / 2]);
+            assert!((v[8] - 1.5).abs() < 1e-9, "tone {}", v[8]);
+        }
+    }
+
+    #[test]
     fn bad_input_is_an_error() {
         assert!(amplitude_spectrum(&[1.0, f64::NAN, 2.0], 10.0, Window::Hann).is_err());
         assert!(amplitude_spectrum(&[1.0, 2.0], 0.0, Window::Hann).is_err());

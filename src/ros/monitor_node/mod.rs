@@ -17,7 +17,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use futures::StreamExt as _;
-use ros2_client::{Node, ParameterValue};
+use ros2_client::{Node, ParameterValue, Subscription};
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
@@ -189,84 +189,52 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
 
     // vibration input
     if let Some(sub) = &imu_sub {
-        let state = Rc::clone(&state);
-        let publish_hop = publish_hop.clone();
-        executor
-            .spawn(sub.async_stream().for_each(move |r| {
-                if let Ok((m, _)) = r {
-                    let arrived = Instant::now();
-                    let mut s = state.borrow_mut();
-                    s.refresh();
-                    let now = s.now_s();
-                    let out = s.core.on_imu(&m, now, Some(arrived));
-                    drop(s);
-                    publish_hop(out);
-                }
-                futures::future::ready(())
-            }))
-            .detach();
+        let (state, publish_hop) = (Rc::clone(&state), publish_hop.clone());
+        on_each(&executor, sub, "Imu", move |m| {
+            let arrived = Instant::now();
+            let mut s = state.borrow_mut();
+            s.refresh();
+            let now = s.now_s();
+            let out = s.core.on_imu(&m, now, Some(arrived));
+            drop(s);
+            publish_hop(out);
+        });
     }
     if let Some(sub) = &vib_sub {
-        let state = Rc::clone(&state);
-        let publish_hop = publish_hop.clone();
-        executor
-            .spawn(sub.async_stream().for_each(move |r| {
-                match r {
-                    Ok((m, _)) => {
-                        let arrived = Instant::now();
-                        let mut s = state.borrow_mut();
-                        s.refresh();
-                        let now = s.now_s();
-                        let out = s.core.on_vibration(&m, now, Some(arrived));
-                        drop(s);
-                        publish_hop(out);
-                    }
-                    Err(e) => eprintln!("warning: bad VibrationBatch: {e:?}"),
-                }
-                futures::future::ready(())
-            }))
-            .detach();
+        let (state, publish_hop) = (Rc::clone(&state), publish_hop.clone());
+        on_each(&executor, sub, "VibrationBatch", move |m| {
+            let arrived = Instant::now();
+            let mut s = state.borrow_mut();
+            s.refresh();
+            let now = s.now_s();
+            let out = s.core.on_vibration(&m, now, Some(arrived));
+            drop(s);
+            publish_hop(out);
+        });
     }
-
     if let Some(sub) = &clock_sub {
         let state = Rc::clone(&state);
-        executor
-            .spawn(sub.async_stream().for_each(move |r| {
-                if let Ok((m, _)) = r {
-                    state.borrow_mut().sim_clock_ns = Some(Some(m.clock.to_nanos()));
-                }
-                futures::future::ready(())
-            }))
-            .detach();
+        on_each(&executor, sub, "Clock", move |m| {
+            state.borrow_mut().sim_clock_ns = Some(Some(m.clock.to_nanos()));
+        });
     }
-
     // speed input
     if let Some(sub) = &f64_sub {
         let state = Rc::clone(&state);
-        executor
-            .spawn(sub.async_stream().for_each(move |r| {
-                if let Ok((m, _)) = r {
-                    let mut s = state.borrow_mut();
-                    s.refresh();
-                    let now = s.now_s();
-                    s.core.on_speed_f64(&m, now);
-                }
-                futures::future::ready(())
-            }))
-            .detach();
+        on_each(&executor, sub, "Float64 speed", move |m| {
+            let mut s = state.borrow_mut();
+            s.refresh();
+            let now = s.now_s();
+            s.core.on_speed_f64(&m, now);
+        });
     }
     if let Some(sub) = &speed_sub {
         let state = Rc::clone(&state);
-        executor
-            .spawn(sub.async_stream().for_each(move |r| {
-                if let Ok((m, _)) = r {
-                    let mut s = state.borrow_mut();
-                    let now = s.now_s();
-                    s.core.on_shaft_speed(&m, now);
-                }
-                futures::future::ready(())
-            }))
-            .detach();
+        on_each(&executor, sub, "ShaftSpeed", move |m| {
+            let mut s = state.borrow_mut();
+            let now = s.now_s();
+            s.core.on_shaft_speed(&m, now);
+        });
     }
 
     announce_ready(&node, "");
@@ -288,4 +256,23 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
         }
     };
     smol::block_on(executor.run(diagnostics_loop))
+}
+
+/// Runs `handle` on the executor for every message of `sub`; a message that does not
+/// decode is reported on stderr (naming `what`) and skipped.
+fn on_each<'a, M: serde::de::DeserializeOwned + 'static>(
+    executor: &smol::LocalExecutor<'a>,
+    sub: &'a Subscription<M>,
+    what: &'static str,
+    mut handle: impl FnMut(M) + 'a,
+) {
+    executor
+        .spawn(sub.async_stream().for_each(move |r| {
+            match r {
+                Ok((m, _)) => handle(m),
+                Err(e) => eprintln!("warning: bad {what}: {e:?}"),
+            }
+            futures::future::ready(())
+        }))
+        .detach();
 }
