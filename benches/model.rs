@@ -9,7 +9,9 @@ use bearing_monitor::bearing::Catalog;
 use bearing_monitor::cli::simulate::thread_cpu_seconds;
 use bearing_monitor::model::dynamics::BearingDynamics;
 use bearing_monitor::model::integrate::OdeSystem;
-use bearing_monitor::model::{simulate, DefectSpec, ModelConfig, ModelKind, Simulation};
+use bearing_monitor::model::{
+    simulate, DefectSpec, IntegratorConfig, ModelConfig, ModelKind, Simulation,
+};
 use criterion::Criterion;
 use std::hint::black_box;
 use std::time::Instant;
@@ -32,7 +34,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn realtime() {
     println!(
         "real-time factors (1 s recorded + 0.05 s transient at 20 kHz, Ra = 4.6764 um, 50 N, \
-         default integrator), medians of repeated runs:"
+         each model's default integrator), medians of repeated runs:"
     );
     for (id, rpm) in CASES {
         for model in [ModelKind::Full, ModelKind::Reduced] {
@@ -56,9 +58,14 @@ fn realtime() {
             }
             let s = stats.expect("at least one run");
             let (wall, cpu) = (median(walls), median(cpus));
+            let method = match c.integrator_in_use() {
+                IntegratorConfig::Rk4 { .. } => "rk4",
+                IntegratorConfig::Dopri5(_) => "dopri5",
+                IntegratorConfig::Rk43(_) => "rk43",
+            };
             println!(
-                "  {id:9} {rpm:6} r/min {:7}: {:7} steps, {:7} rhs, median of {groups} x \
-                 {per_group}: wall {wall:.4} s -> {:6.1} x, cpu {cpu:.4} s -> {:6.1} x",
+                "  {id:9} {rpm:6} r/min {:7} {method:6}: {:7} steps, {:7} rhs, median of \
+                 {groups} x {per_group}: wall {wall:.4} s -> {:6.1} x, cpu {cpu:.4} s -> {:6.1} x",
                 format!("{model:?}"),
                 s.steps,
                 s.rhs_evaluations,

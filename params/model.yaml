@@ -19,14 +19,7 @@ config:
   diametral_clearance_m: null   # null: the bearing's catalog value
   defect: null              # healthy; `bearing simulate --defect-um` fills in defect_defaults
   housing: null             # off; `housing_defaults` below when switched on
-  integrator:
-    # dopri5: Dormand-Prince 5(4), error per component: |e_i| <= atol_i + rtol |y_i|,
-    # atol_i = atol_position_m for positions and atol_position_m x 2 pi x (the mode
-    # frequency of that DOF) for velocities. rk4: fixed step.
-    method: dopri5
-    rtol: 1.0e-6
-    atol_position_m: 1.0e-11  # 1e-10 m costs 2 % on the 1xBPFI amplitude (convergence test)
-    max_step_s: 2.0e-4       # the full model is held near 1e-5 s by its ball modes anyway
+  integrator: null          # null: the model's default, integrator_defaults below
   output:
     sample_rate_hz: 20000.0
     duration_s: 1.0
@@ -34,6 +27,29 @@ config:
   sensor_noise:
     rms_m_s2: 0.0           # white noise added to the housing sensor signal
     seed: 1
+
+# The integrator of each model when config.integrator is null. Methods: rk4 (fixed
+# `step_s`), dopri5 (Dormand-Prince 5(4)) and rk43 (RK4 with an embedded 3rd-order
+# estimate), both adaptive: per component |e_i| <= atol_i + rtol |y_i|, atol_i =
+# atol_position_m for positions and atol_position_m x 2 pi x (the highest mode
+# frequency of that DOF) for velocities. Each passes the convergence tests
+# (tests/model_convergence.rs: 10x tighter and fine fixed-step RK4 agree within 1 % on
+# 1xBPFI) with margin: measured 0.1 % (full) and 0.2-0.4 % (reduced). ARCHITECTURE.md
+# says why the two models use different methods.
+integrator_defaults:
+  full:
+    # The ball modes (20-60 kHz, ~5 % damped) hold the step near 1e-5 s: RK4 is stable
+    # to h omega = 2.9 at 4 evaluations a step, DOPRI5 to 2.4 at 6.
+    method: rk43
+    rtol: 3.0e-6
+    atol_position_m: 3.0e-11
+    max_step_s: 2.0e-4
+  reduced:
+    # No ball modes: the step follows accuracy (~1e-4 s), where 5th order pays.
+    method: dopri5
+    rtol: 1.0e-6
+    atol_position_m: 1.0e-11
+    max_step_s: 2.0e-4
 
 # The defect `bearing simulate --defect-um RA` builds (the amplitude comes from the option).
 defect_defaults:

@@ -1,15 +1,27 @@
 //! The diagnosis on signals from the project's own defect model (issue 3): a simulated
 //! inner-race defect seen through the housing and sensor noise is diagnosed as inner
 //! race; the healthy bearing as none. One chain: `model::simulate` -> `diagnosis::analyze`.
+//! The defect is found through both models, each with its default integrator. The healthy
+//! case uses the reduced model: its noise-free housing signal is tiny, so numerical noise
+//! of a too loose integrator shows up here first (10x looser than the default did). The
+//! full model's noise-free healthy signal carries the ball-pass (BPFO) varying compliance
+//! excited through the ball modes, which the envelope reads as outer race, as it would on
+//! a real noise-free sensor: no "none" to expect there.
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Fault, Unit};
 use bearing_monitor::model::{simulate, DefectSpec, HousingParams, ModelConfig, ModelKind};
 
-fn sensor_signal(bearing_id: &str, rpm: f64, load_n: f64, defect_um: f64) -> (Vec<f64>, f64) {
+fn sensor_signal(
+    model: ModelKind,
+    bearing_id: &str,
+    rpm: f64,
+    load_n: f64,
+    defect_um: f64,
+) -> (Vec<f64>, f64) {
     let bearing = Catalog::builtin().get(bearing_id).unwrap();
     let mut config = ModelConfig::at(rpm, load_n);
-    config.model = ModelKind::Reduced;
+    config.model = model;
     config.housing = Some(HousingParams::default());
     config.defect = (defect_um > 0.0).then(|| DefectSpec::with_amplitude(defect_um * 1e-6));
     config.output.sample_rate_hz = 12_000.0;
@@ -42,20 +54,22 @@ fn diagnose(bearing_id: &str, rpm: f64, signal: &[f64], fs: f64) -> Fault {
 
 #[test]
 fn simulated_inner_race_defect_is_diagnosed_as_inner_race() {
-    for (id, rpm, load) in [("SKF-6205", 1797.0, 200.0), ("DFM-85", 900.0, 50.0)] {
-        let (x, fs) = sensor_signal(id, rpm, load, 5.0);
-        assert_eq!(
-            diagnose(id, rpm, &x, fs),
-            Fault::InnerRace,
-            "{id} at {rpm} r/min"
-        );
+    for model in [ModelKind::Reduced, ModelKind::Full] {
+        for (id, rpm, load) in [("SKF-6205", 1797.0, 200.0), ("DFM-85", 900.0, 50.0)] {
+            let (x, fs) = sensor_signal(model, id, rpm, load, 5.0);
+            assert_eq!(
+                diagnose(id, rpm, &x, fs),
+                Fault::InnerRace,
+                "{model:?} model, {id} at {rpm} r/min"
+            );
+        }
     }
 }
 
 #[test]
 fn simulated_healthy_bearing_is_none() {
     for (id, rpm, load) in [("SKF-6205", 1797.0, 200.0), ("DFM-85", 900.0, 50.0)] {
-        let (x, fs) = sensor_signal(id, rpm, load, 0.0);
+        let (x, fs) = sensor_signal(ModelKind::Reduced, id, rpm, load, 0.0);
         assert_eq!(
             diagnose(id, rpm, &x, fs),
             Fault::None,

@@ -53,7 +53,7 @@ fn each_bad_value_is_named_in_the_error() {
         ),
         (
             "integrator.step_s",
-            Box::new(|c| c.integrator = IntegratorConfig::Rk4 { step_s: 0.0 }),
+            Box::new(|c| c.integrator = Some(IntegratorConfig::Rk4 { step_s: 0.0 })),
         ),
         (
             "output.sample_rate_hz",

@@ -6,7 +6,7 @@ use crate::cli::plot::{spectrum_panels, Marker, SpectrumPanel};
 use crate::dsp::{amplitude_spectrum, refine_peak, Window};
 use crate::model::{
     expected_lines, simulate_with_progress, DefectSpec, HousingParams, IntegratorConfig,
-    ModelConfig, ModelKind, Response,
+    ModelConfig, ModelKind, Response, StepControl,
 };
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
@@ -23,8 +23,12 @@ pub enum ModelArg {
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum IntegratorArg {
+    /// Fixed-step RK4.
     Rk4,
+    /// Adaptive Dormand-Prince 5(4) (the reduced model's default).
     Dopri5,
+    /// Adaptive RK4 with a 3rd-order error estimate (the full model's default).
+    Rk43,
 }
 
 #[derive(Args, Debug)]
@@ -52,19 +56,20 @@ pub struct SimulateArgs {
     pub fs: Option<f64>,
     #[arg(long, value_enum, default_value_t = ModelArg::Full)]
     pub model: ModelArg,
-    /// Integrator (default from params/model.yaml).
+    /// Integrator (default: the model's, from params/model.yaml).
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorArg>,
     /// RK4 step [s] (default 2e-6).
     #[arg(long)]
     pub step_s: Option<f64>,
-    /// DOPRI5 relative tolerance; the position tolerance is scaled with it.
+    /// Relative tolerance of an adaptive method; the position tolerance is scaled with it.
     #[arg(long)]
     pub rtol: Option<f64>,
-    /// DOPRI5 position tolerance [m] (velocities scale with it; overrides the scaling by --rtol).
+    /// Position tolerance of an adaptive method [m] (velocities scale with it; overrides
+    /// the scaling by --rtol).
     #[arg(long)]
     pub atol_m: Option<f64>,
-    /// DOPRI5 maximum step [s].
+    /// Longest step of an adaptive method [s].
     #[arg(long)]
     pub max_step_s: Option<f64>,
     /// Add the housing (pedestal + resonator) and report its sensor signal.
@@ -111,37 +116,42 @@ fn config_from(args: &SimulateArgs) -> Result<ModelConfig> {
     if args.housing {
         c.housing = Some(HousingParams::default());
     }
-    let default_dopri = match ModelConfig::default().integrator {
-        d @ IntegratorConfig::Dopri5 { .. } => d,
-        IntegratorConfig::Rk4 { .. } => IntegratorConfig::Dopri5 {
-            rtol: 1e-6,
-            atol_position_m: 1e-10,
-            max_step_s: 2e-4,
-        },
+    // The model's default method keeps its tolerances; another method asked for gets
+    // its own documented ones.
+    let in_use = c.integrator_in_use();
+    let own = |is_method: fn(&IntegratorConfig) -> bool| {
+        IntegratorConfig::default_step_control(is_method)
+            .expect("params/model.yaml has defaults for both adaptive methods")
     };
-    let method = match (args.integrator, c.integrator) {
+    let method = match (args.integrator, in_use) {
+        (None, m)
+        | (Some(IntegratorArg::Rk4), m @ IntegratorConfig::Rk4 { .. })
+        | (Some(IntegratorArg::Dopri5), m @ IntegratorConfig::Dopri5(_))
+        | (Some(IntegratorArg::Rk43), m @ IntegratorConfig::Rk43(_)) => m,
         (Some(IntegratorArg::Rk4), _) => IntegratorConfig::Rk4 { step_s: 2e-6 },
-        (Some(IntegratorArg::Dopri5), _) => default_dopri,
-        (None, current) => current,
+        (Some(IntegratorArg::Dopri5), _) => {
+            IntegratorConfig::Dopri5(own(|d| matches!(d, IntegratorConfig::Dopri5(_))))
+        }
+        (Some(IntegratorArg::Rk43), _) => {
+            IntegratorConfig::Rk43(own(|d| matches!(d, IntegratorConfig::Rk43(_))))
+        }
     };
-    c.integrator = match method {
+    let with_args = |d: StepControl| {
+        // Positions and velocities tighten with the relative tolerance.
+        let rtol = args.rtol.unwrap_or(d.rtol);
+        StepControl {
+            rtol,
+            atol_position_m: args.atol_m.unwrap_or(d.atol_position_m * rtol / d.rtol),
+            max_step_s: args.max_step_s.unwrap_or(d.max_step_s),
+        }
+    };
+    c.integrator = Some(match method {
         IntegratorConfig::Rk4 { step_s } => IntegratorConfig::Rk4 {
             step_s: args.step_s.unwrap_or(step_s),
         },
-        IntegratorConfig::Dopri5 {
-            rtol,
-            atol_position_m,
-            max_step_s,
-        } => {
-            // Positions and velocities tighten with the relative tolerance.
-            let r = args.rtol.unwrap_or(rtol);
-            IntegratorConfig::Dopri5 {
-                rtol: r,
-                atol_position_m: args.atol_m.unwrap_or(atol_position_m * r / rtol),
-                max_step_s: args.max_step_s.unwrap_or(max_step_s),
-            }
-        }
-    };
+        IntegratorConfig::Dopri5(d) => IntegratorConfig::Dopri5(with_args(d)),
+        IntegratorConfig::Rk43(d) => IntegratorConfig::Rk43(with_args(d)),
+    });
     Ok(c)
 }
 
@@ -210,7 +220,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             "load_n": args.load_n,
             "defect_um": args.defect_um,
             "model": format!("{:?}", args.model).to_lowercase(),
-            "integrator": config.integrator,
+            "integrator": config.integrator_in_use(),
             "shaft_hz": f.shaft_hz,
             "bpfi_hz": f.bpfi_hz,
             "bpfo_hz": f.bpfo_hz,

@@ -58,5 +58,7 @@ pub use expected_lines::{
     defect_amplitude_curve, defect_amplitude_curve_with, expected_line_frequencies, expected_lines,
     ExpectedLine,
 };
-pub use params::{IntegratorConfig, ModelConfig, ModelKind, NoiseParams, OperatingPoint};
+pub use params::{
+    IntegratorConfig, ModelConfig, ModelKind, NoiseParams, OperatingPoint, StepControl,
+};
 pub use simulate::{simulate, simulate_with_progress, Response, Signals, Simulation};

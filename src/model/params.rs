@@ -44,17 +44,68 @@ pub struct RotorParams {
 
 /// Integration method and its accuracy settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "method", rename_all = "snake_case")]
 pub enum IntegratorConfig {
     /// Classic fixed-step 4th-order Runge-Kutta; the step is shortened to divide the
     /// output sample interval exactly.
     Rk4 { step_s: f64 },
     /// Dormand-Prince 5(4) with embedded error control and dense output.
-    Dopri5 {
-        rtol: f64,
-        atol_position_m: f64,
-        max_step_s: f64,
-    },
+    Dopri5(StepControl),
+    /// Classic RK4 with an embedded 3rd-order (FSAL) error estimate and Hermite output:
+    /// the cheaper method where the step is held by stability (the full model).
+    Rk43(StepControl),
+}
+
+/// Accuracy settings of an adaptive method. Per component the error must stay below
+/// atol_i + rtol |y_i|, atol_i = `atol_position_m` for positions and
+/// `atol_position_m` x 2 pi x (that DOF's highest mode frequency) for velocities.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepControl {
+    pub rtol: f64,
+    pub atol_position_m: f64,
+    /// Longest step [s].
+    pub max_step_s: f64,
+}
+
+impl IntegratorConfig {
+    /// The integrator `model` runs with when the configuration names none
+    /// (`integrator_defaults` in params/model.yaml).
+    pub fn default_for(model: ModelKind) -> IntegratorConfig {
+        let d = &defaults().integrator_defaults;
+        match model {
+            ModelKind::Full => d.full,
+            ModelKind::Reduced => d.reduced,
+        }
+    }
+
+    /// The step control of the first model default that `is_method` accepts, e.g.
+    /// `|d| matches!(d, IntegratorConfig::Dopri5(_))`: a method's documented tolerances.
+    pub fn default_step_control(
+        is_method: impl Fn(&IntegratorConfig) -> bool,
+    ) -> Option<StepControl> {
+        [ModelKind::Full, ModelKind::Reduced]
+            .into_iter()
+            .map(IntegratorConfig::default_for)
+            .find(is_method)
+            .and_then(|d| d.step_control())
+    }
+
+    /// The step control of an adaptive method (`None` for fixed-step RK4).
+    pub fn step_control(&self) -> Option<StepControl> {
+        match *self {
+            IntegratorConfig::Rk4 { .. } => None,
+            IntegratorConfig::Dopri5(c) | IntegratorConfig::Rk43(c) => Some(c),
+        }
+    }
+}
+
+/// The default integrator of each model.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntegratorDefaults {
+    full: IntegratorConfig,
+    reduced: IntegratorConfig,
 }
 
 /// What to record.
@@ -91,7 +142,8 @@ pub struct ModelConfig {
     pub diametral_clearance_m: Option<f64>,
     pub defect: Option<DefectSpec>,
     pub housing: Option<HousingParams>,
-    pub integrator: IntegratorConfig,
+    /// `None`: the model's default ([`IntegratorConfig::default_for`]).
+    pub integrator: Option<IntegratorConfig>,
     pub output: OutputConfig,
     pub sensor_noise: NoiseParams,
 }
@@ -115,6 +167,7 @@ fn at_least(name: &'static str, value: f64, min: f64) -> Result<(), ModelError> 
 #[serde(deny_unknown_fields)]
 struct DefaultsFile {
     config: ModelConfig,
+    integrator_defaults: IntegratorDefaults,
     defect_defaults: DefectSpec,
     housing_defaults: HousingParams,
 }
@@ -165,6 +218,12 @@ impl ModelConfig {
         }
     }
 
+    /// The integrator this configuration runs with.
+    pub fn integrator_in_use(&self) -> IntegratorConfig {
+        self.integrator
+            .unwrap_or_else(|| IntegratorConfig::default_for(self.model))
+    }
+
     /// Diametral clearance used with `bearing` [m].
     pub fn clearance_m(&self, bearing: &Bearing) -> f64 {
         self.diametral_clearance_m
@@ -206,18 +265,14 @@ impl ModelConfig {
         if let Some(h) = &self.housing {
             h.validate()?;
         }
-        match self.integrator {
+        match self.integrator_in_use() {
             IntegratorConfig::Rk4 { step_s } => {
                 at_least("integrator.step_s", step_s, MIN_STEP_S)?;
             }
-            IntegratorConfig::Dopri5 {
-                rtol,
-                atol_position_m,
-                max_step_s,
-            } => {
-                positive("integrator.rtol", rtol)?;
-                positive("integrator.atol_position_m", atol_position_m)?;
-                at_least("integrator.max_step_s", max_step_s, MIN_STEP_S)?;
+            IntegratorConfig::Dopri5(c) | IntegratorConfig::Rk43(c) => {
+                positive("integrator.rtol", c.rtol)?;
+                positive("integrator.atol_position_m", c.atol_position_m)?;
+                at_least("integrator.max_step_s", c.max_step_s, MIN_STEP_S)?;
             }
         }
         let out = &self.output;

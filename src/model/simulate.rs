@@ -4,8 +4,8 @@
 use super::defect::{Defect, DefectSpec};
 use super::dynamics::{BearingDynamics, Drive, FullModel, Housing, Kinematics, ReducedModel};
 use super::error::{non_negative, positive, ModelError};
-use super::integrate::{Dopri5, Integrator, OdeSystem, Rk4, StepStats};
-use super::params::{IntegratorConfig, ModelConfig, ModelKind};
+use super::integrate::{Dopri5, Integrator, OdeSystem, Rk4, Rk43, StepStats};
+use super::params::{IntegratorConfig, ModelConfig, ModelKind, StepControl};
 use crate::bearing::{fault_frequencies, Bearing, FaultFrequencies};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
@@ -76,6 +76,7 @@ pub struct Response {
 enum Stepper {
     Rk4(Rk4),
     Dopri5(Box<Dopri5>),
+    Rk43(Box<Rk43>),
 }
 
 /// A model run that advances block by block.
@@ -124,19 +125,20 @@ impl Simulation {
             }
         };
         let y = dynamics.static_state(0.0)?;
-        let stepper = match config.integrator {
+        let atol = |c: StepControl| -> Vec<f64> {
+            dynamics
+                .tolerance_scales()
+                .into_iter()
+                .map(|s| s * c.atol_position_m)
+                .collect()
+        };
+        let stepper = match config.integrator_in_use() {
             IntegratorConfig::Rk4 { step_s } => Stepper::Rk4(Rk4::new(step_s)),
-            IntegratorConfig::Dopri5 {
-                rtol,
-                atol_position_m,
-                max_step_s,
-            } => {
-                let atol = dynamics
-                    .tolerance_scales()
-                    .into_iter()
-                    .map(|s| s * atol_position_m)
-                    .collect();
-                Stepper::Dopri5(Box::new(Dopri5::new(rtol, atol, max_step_s)))
+            IntegratorConfig::Dopri5(c) => {
+                Stepper::Dopri5(Box::new(Dopri5::new(c.rtol, atol(c), c.max_step_s)))
+            }
+            IntegratorConfig::Rk43(c) => {
+                Stepper::Rk43(Box::new(Rk43::new(c.rtol, atol(c), c.max_step_s)))
             }
         };
         let noise = match (&config.housing, config.sensor_noise.rms_m_s2) {
@@ -189,6 +191,7 @@ impl Simulation {
         match &self.stepper {
             Stepper::Rk4(s) => s.stats(),
             Stepper::Dopri5(s) => s.stats(),
+            Stepper::Rk43(s) => s.stats(),
         }
     }
 
@@ -228,6 +231,7 @@ impl Simulation {
         match &mut self.stepper {
             Stepper::Rk4(s) => s.reset(),
             Stepper::Dopri5(s) => s.reset(),
+            Stepper::Rk43(s) => s.reset(),
         }
     }
 
@@ -271,6 +275,7 @@ impl Simulation {
         match stepper {
             Stepper::Rk4(s) => s.advance(dynamics, t, y, times, record)?,
             Stepper::Dopri5(s) => s.advance(dynamics, t, y, times, record)?,
+            Stepper::Rk43(s) => s.advance(dynamics, t, y, times, record)?,
         }
         self.next_sample += n_samples as u64;
         if let Some((rng, normal)) = &mut self.noise {
@@ -321,4 +326,42 @@ pub fn simulate_with_progress<P: FnMut(f64)>(
         frequencies: sim.frequencies(),
         stats: sim.stats(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bearing::Catalog;
+
+    #[test]
+    fn a_new_defect_takes_effect_at_the_same_instant() {
+        // The right-hand side memoises its time-only terms (angles, defect depth) per
+        // time: changing the defect must not reuse the old depth at that time.
+        let b = Catalog::builtin().get("DFM-85").unwrap();
+        let healthy = Simulation::new(b, &ModelConfig::at(900.0, 50.0)).unwrap();
+        let mut c = ModelConfig::at(900.0, 50.0);
+        c.defect = Some(DefectSpec::with_amplitude(5e-6));
+        let mut sim = Simulation::new(b, &c).unwrap();
+        let y = sim.state().to_vec();
+        let (mut with, mut without) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+        let close = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-12))
+        };
+        // A time at which a ball is on the defect: the two models differ there.
+        let t = (0..2000)
+            .map(|i| f64::from(i) * 1e-4)
+            .find(|&t| {
+                sim.dynamics().rhs(t, &y, &mut with);
+                healthy.dynamics().rhs(t, &y, &mut without);
+                !close(&with, &without)
+            })
+            .expect("a ball reaches the defect within 0.2 s");
+        sim.dynamics().rhs(t, &y, &mut with);
+        sim.set_defect(None).unwrap();
+        sim.dynamics().rhs(t, &y, &mut with);
+        healthy.dynamics().rhs(t, &y, &mut without);
+        assert!(close(&with, &without), "{with:?} vs {without:?}");
+    }
 }

@@ -7,9 +7,7 @@
 //! m_r x'' = -sum Q_in cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_in sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{
-    ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive, ProfilePhase, Trig,
-};
+use super::{ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -18,7 +16,7 @@ use std::f64::consts::TAU;
 /// The 2 + Nb DOF bearing model.
 #[derive(Debug, Clone)]
 pub struct FullModel {
-    pub drive: Drive,
+    pub(super) drive: Drive,
     balls: usize,
     pub(super) k_in: f64,
     pub(super) k_out: f64,
@@ -31,7 +29,7 @@ pub struct FullModel {
     spacing_rad: f64,
     offsets: Vec<(f64, f64)>,
     position_limit_m: f64,
-    phase: ProfilePhase,
+    pub(super) time_terms: TimeTermsMemo,
 }
 
 impl FullModel {
@@ -52,7 +50,7 @@ impl FullModel {
             spacing_rad: spacing,
             offsets: ball_offsets(bearing.balls as usize),
             position_limit_m: 0.05 * bearing.ball_diameter_m,
-            phase: ProfilePhase::default(),
+            time_terms: TimeTermsMemo::default(),
         }
     }
 
@@ -78,7 +76,8 @@ impl FullModel {
         let nb = self.balls;
         let n = 2 + nb;
         let d = &self.drive;
-        let tr = d.kinematics.trig(t);
+        let terms = self.time_terms.at(d, nb, t);
+        let tr = terms.trig;
         let (x, yy, vx, vy) = (y[0], y[1], y[n], y[n + 1]);
         let z = &y[2..n];
         let vz = &y[n + 2..2 * n];
@@ -87,7 +86,7 @@ impl FullModel {
         let (acc, housing_dot) = rest.split_at_mut(n);
         let (rotor_acc, ball_acc) = acc.split_at_mut(2);
         let (s, c) = (tr.sin_cage, tr.cos_cage);
-        let (on_defect, depth) = self.defect_under_ball(&tr);
+        let (on_defect, depth) = (terms.on_defect, terms.depth_m);
         let centrifugal = self.half_pitch_m * d.kinematics.cage_rad_s * d.kinematics.cage_rad_s;
         let inv_mb = self.inverse_ball_mass;
         let g = self.half_gap_m;
@@ -132,20 +131,6 @@ impl FullModel {
         ContactTotals {
             inner_force_n: total,
             max_ball_load_n: max_q,
-        }
-    }
-
-    /// The ball on the defect and the depth under it (see [`ball_on_defect`]).
-    #[inline(always)]
-    fn defect_under_ball(&self, tr: &Trig) -> (usize, f64) {
-        match &self.drive.defect {
-            Some(def) => ball_on_defect(
-                Some(def),
-                wrap_pi(tr.cage_rad - def.start_angle_rad - tr.shaft_rad),
-                self.balls,
-                &self.phase,
-            ),
-            None => (usize::MAX, 0.0),
         }
     }
 

@@ -5,7 +5,7 @@
 //! m_r x'' = -sum Q_j cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_j sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{ball_offsets, ball_on_defect, housing, wrap_pi, ContactTotals, Drive, ProfilePhase};
+use super::{ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -14,7 +14,7 @@ use std::f64::consts::TAU;
 /// The 2 DOF bearing model.
 #[derive(Debug, Clone)]
 pub struct ReducedModel {
-    pub drive: Drive,
+    pub(super) drive: Drive,
     balls: usize,
     pub(super) k_series: f64,
     /// Gap per ball c = Pd / 2 [m].
@@ -22,7 +22,7 @@ pub struct ReducedModel {
     spacing_rad: f64,
     offsets: Vec<(f64, f64)>,
     position_limit_m: f64,
-    phase: ProfilePhase,
+    pub(super) time_terms: TimeTermsMemo,
 }
 
 impl ReducedModel {
@@ -37,7 +37,7 @@ impl ReducedModel {
             spacing_rad: spacing,
             offsets: ball_offsets(bearing.balls as usize),
             position_limit_m: 0.05 * bearing.ball_diameter_m,
-            phase: ProfilePhase::default(),
+            time_terms: TimeTermsMemo::default(),
         }
     }
 
@@ -50,18 +50,11 @@ impl ReducedModel {
     #[inline]
     pub(crate) fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> ContactTotals {
         let d = &self.drive;
-        let tr = d.kinematics.trig(t);
+        let terms = self.time_terms.at(d, self.balls, t);
+        let tr = terms.trig;
         let (x, yy, vx, vy) = (y[0], y[1], y[2], y[3]);
         let (s, c) = (tr.sin_cage, tr.cos_cage);
-        let (on_defect, depth) = match &d.defect {
-            Some(def) => ball_on_defect(
-                Some(def),
-                wrap_pi(tr.cage_rad - def.start_angle_rad - tr.shaft_rad),
-                self.balls,
-                &self.phase,
-            ),
-            None => (usize::MAX, 0.0),
-        };
+        let (on_defect, depth) = (terms.on_defect, terms.depth_m);
         // Work in the cage frame: u along ball 0, v 90 degrees ahead.
         let (u, v) = (x * c + yy * s, yy * c - x * s);
         let (mut fu, mut fv, mut total, mut max_q) = (0.0, 0.0, 0.0, 0.0_f64);

@@ -1,14 +1,18 @@
-//! Explicit ODE integrators for the bearing equations: fixed-step [`Rk4`] and adaptive
-//! [`Dopri5`] (Dormand-Prince 5(4), dense output). Both sample the solution at given
+//! Explicit ODE integrators for the bearing equations: fixed-step [`Rk4`] and two
+//! embedded pairs under one [`adaptive`] step-size control: [`Dopri5`]
+//! (Dormand-Prince 5(4)) and [`Rk43`] (RK4 with an FSAL 3rd-order estimate). Both sample the solution at given
 //! output times through a callback, never allocate while stepping, and stop with a
 //! typed error when the state leaves the admissible range.
 
+pub mod adaptive;
 mod dopri5;
 mod rk4;
+pub mod rk43;
 
 pub use super::error::IntegrateError;
 pub use dopri5::Dopri5;
 pub use rk4::Rk4;
+pub use rk43::Rk43;
 
 /// A first-order system y' = f(t, y).
 pub trait OdeSystem {
@@ -103,6 +107,45 @@ mod tests {
         let tight = max_error(&mut Dopri5::new(1e-8, vec![1e-11; 2], 1.0), w);
         assert!(loose < 1e-3, "{loose}");
         assert!(tight < loose / 50.0, "{tight} vs {loose}");
+    }
+
+    #[test]
+    fn rk43_meets_its_tolerance_including_dense_output() {
+        let w = 50.0;
+        let loose = max_error(&mut Rk43::new(1e-5, vec![1e-8; 2], 1.0), w);
+        let tight = max_error(&mut Rk43::new(1e-8, vec![1e-11; 2], 1.0), w);
+        assert!(loose < 1e-3, "{loose}");
+        assert!(tight < loose / 50.0, "{tight} vs {loose}");
+    }
+
+    #[test]
+    fn rk43_error_estimate_is_third_order() {
+        // One step from (1, 0): the estimate y4 - y3 scales as h^4.
+        use adaptive::{EmbeddedPair, Tolerance};
+        let sys = Oscillator(1.0);
+        let unit = Tolerance {
+            rtol: 0.0,
+            atol: vec![1.0; 2],
+        };
+        let estimate = |h: f64| {
+            let mut pair = rk43::Rk43Pair::with_dim(2);
+            sys.rhs(0.0, &[1.0, 0.0], pair.first_stage());
+            pair.attempt(&sys, 0.0, &[1.0, 0.0], h, &unit)
+        };
+        for h in [0.1, 0.05, 0.02] {
+            let order = (estimate(h) / estimate(h / 2.0)).log2();
+            assert!((order - 4.0).abs() < 0.1, "h {h}: order {order}");
+        }
+        // And the solution itself is 4th order: its one-step error scales as h^5 (in the
+        // velocity; the position's h^5 term vanishes for this oscillator).
+        let one_step_error = |h: f64| {
+            let mut pair = rk43::Rk43Pair::with_dim(2);
+            sys.rhs(0.0, &[1.0, 0.0], pair.first_stage());
+            pair.attempt(&sys, 0.0, &[1.0, 0.0], h, &unit);
+            (pair.new_state()[1] + h.sin()).abs()
+        };
+        let order = (one_step_error(0.1) / one_step_error(0.05)).log2();
+        assert!((order - 5.0).abs() < 0.2, "order {order}");
     }
 
     #[test]

@@ -1,0 +1,322 @@
+//! The adaptive driver shared by the embedded Runge-Kutta pairs: step-size control
+//! (PI controller, Hairer, Norsett & Wanner, "Solving ODEs I", II.4), rejections,
+//! output through the pair's continuous extension, and the admissibility check.
+
+use super::{IntegrateError, Integrator, OdeSystem, StepStats};
+
+/// One embedded Runge-Kutta pair with first-same-as-last stages and a continuous
+/// extension. The pair owns its stage vectors; [`Adaptive`] owns the control.
+pub trait EmbeddedPair {
+    /// The error estimate of a step of size h scales as h^ERROR_ORDER.
+    const ERROR_ORDER: f64;
+    /// Right-hand side evaluations per attempted step (the FSAL one included).
+    const EVALUATIONS: u64;
+    /// Stage storage for `n` states.
+    fn with_dim(n: usize) -> Self;
+    /// Storage for f(t, y) at the current point (the first stage).
+    fn first_stage(&mut self) -> &mut [f64];
+    /// Attempt a step of size `h` from (t, y); leaves the new state in
+    /// [`new_state`](EmbeddedPair::new_state) and f there in the last stage, and
+    /// returns the RMS over components of `err_i / (atol_i + rtol max(|y_i|, |y_new_i|))`.
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        tolerance: &Tolerance,
+    ) -> f64;
+    /// The state at the end of the last attempted step.
+    fn new_state(&self) -> &[f64];
+    /// Accept the last attempt: its last stage becomes the next first stage.
+    fn accept(&mut self);
+    /// Coefficients of the continuous extension over the step just attempted from `y`.
+    fn prepare_dense(&mut self, y: &[f64], h: f64);
+    /// The interpolated state at fraction `theta` in [0, 1] of that step.
+    fn interpolate(&mut self, theta: f64) -> &[f64];
+}
+
+/// The vectors of a pair with `S` stages (the last one FSAL) and `D` coefficient
+/// vectors of its continuous extension, each of the system's dimension.
+#[derive(Debug, Clone)]
+pub struct Stages<const S: usize, const D: usize> {
+    pub k: [Vec<f64>; S],
+    pub y_new: Vec<f64>,
+    pub stage: Vec<f64>,
+    pub dense: [Vec<f64>; D],
+    pub out: Vec<f64>,
+}
+
+impl<const S: usize, const D: usize> Stages<S, D> {
+    /// Zeroed vectors for `n` states.
+    pub fn with_dim(n: usize) -> Self {
+        Stages {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            y_new: vec![0.0; n],
+            stage: vec![0.0; n],
+            dense: std::array::from_fn(|_| vec![0.0; n]),
+            out: vec![0.0; n],
+        }
+    }
+
+    /// The last stage (f at the new state) becomes the first.
+    pub fn accept(&mut self) {
+        self.k.swap(0, S - 1);
+    }
+}
+
+/// Mixed absolute / relative error tolerance, one absolute tolerance per component.
+#[derive(Debug, Clone)]
+pub struct Tolerance {
+    pub rtol: f64,
+    pub atol: Vec<f64>,
+}
+
+impl Tolerance {
+    /// RMS over components of `err(i) / (atol_i + rtol max(|y_i|, |y_new_i|))`.
+    #[inline(always)]
+    pub fn scaled_rms(&self, y: &[f64], y_new: &[f64], err: impl Fn(usize) -> f64) -> f64 {
+        let n = y.len();
+        let (atol, y_new) = (&self.atol[..n], &y_new[..n]);
+        let mut sum = 0.0;
+        for i in 0..n {
+            let e = err(i) / (atol[i] + self.rtol * y[i].abs().max(y_new[i].abs()));
+            sum += e * e;
+        }
+        (sum / n as f64).sqrt()
+    }
+}
+
+const SAFETY: f64 = 0.9;
+/// PI controller: the previous error enters with exponent BETA.
+const BETA: f64 = 0.04;
+const MAX_GROWTH: f64 = 10.0;
+const MAX_SHRINK: f64 = 0.2;
+
+/// log2 x for x >= 0 to ~1e-7 absolute, without a library call (step-size factors need
+/// ~3 digits; `powf` costs as much as a reduced-model right-hand side): the exponent
+/// bits plus the atanh series of the mantissa. Zero and denormals count as 1e-300.
+#[inline]
+fn fast_log2(x: f64) -> f64 {
+    const MANTISSA: u64 = 0x000f_ffff_ffff_ffff;
+    const ONE: u64 = 0x3ff0_0000_0000_0000;
+    // atanh(t) / t in powers of t^2.
+    const ATANH: [f64; 7] = [
+        1.0,
+        1.0 / 3.0,
+        1.0 / 5.0,
+        1.0 / 7.0,
+        1.0 / 9.0,
+        1.0 / 11.0,
+        1.0 / 13.0,
+    ];
+    let bits = x.max(1e-300).to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & MANTISSA) | ONE);
+    // log2 m = 2 atanh(t) / ln 2, t = (m - 1) / (m + 1) in [0, 1/3): error ~ t^15 / 15.
+    let t = (m - 1.0) / (m + 1.0);
+    let atanh = t * ATANH.iter().rev().fold(0.0, |acc, &c| acc * t * t + c);
+    exponent as f64 + 2.0 * std::f64::consts::LOG2_E * atanh
+}
+
+/// 2^y to ~1e-8 relative (|y| < 1000), without a library call: 2^k from the exponent
+/// bits, 2^f from a polynomial.
+#[inline]
+fn fast_exp2(y: f64) -> f64 {
+    // e^z in powers of z.
+    const EXP: [f64; 10] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+    ];
+    // k = floor(y) by truncation (no rounding instruction on baseline x86-64).
+    let mut k = y as i64;
+    let mut f = y - k as f64;
+    if f < 0.0 {
+        f += 1.0;
+        k -= 1;
+    }
+    // 2^f = e^z, z in [0, ln 2): error ~ z^10 / 10! < 1e-8.
+    let z = f * std::f64::consts::LN_2;
+    let two_f = EXP.iter().rev().fold(0.0, |acc, &c| acc * z + c);
+    two_f * f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
+}
+
+/// An embedded pair `P` under adaptive step-size control: a step is accepted when its
+/// scaled error norm ([`Tolerance::scaled_rms`]) is <= 1; steps never exceed
+/// `max_step_s`.
+#[derive(Debug, Clone)]
+pub struct Adaptive<P> {
+    tolerance: Tolerance,
+    max_step_s: f64,
+    h: f64,
+    /// log2 of the error of the last accepted step (the PI controller's memory).
+    previous_log2_error: f64,
+    first_stage_valid: bool,
+    pair: P,
+    stats: StepStats,
+}
+
+impl<P: EmbeddedPair> Adaptive<P> {
+    /// `atol` holds one absolute tolerance per state component.
+    pub fn new(rtol: f64, atol: Vec<f64>, max_step_s: f64) -> Adaptive<P> {
+        let pair = P::with_dim(atol.len());
+        Adaptive {
+            tolerance: Tolerance { rtol, atol },
+            max_step_s,
+            h: 0.0,
+            previous_log2_error: fast_log2(1e-4),
+            first_stage_valid: false,
+            pair,
+            stats: StepStats::default(),
+        }
+    }
+
+    /// Step size the controller would try next [s] (0 before the first step).
+    pub fn next_step_s(&self) -> f64 {
+        self.h
+    }
+}
+
+impl<P: EmbeddedPair> Integrator for Adaptive<P> {
+    fn advance<S, F>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64],
+        times: &[f64],
+        mut on_sample: F,
+    ) -> Result<(), IntegrateError>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(usize, f64, &[f64]),
+    {
+        let n = y.len();
+        if self.tolerance.atol.len() != n {
+            // Tolerances were given for another system size: extend with the last one.
+            let mut atol = std::mem::take(&mut self.tolerance.atol);
+            atol.resize(n, atol.last().copied().unwrap_or(1e-9));
+            *self = Adaptive::new(self.tolerance.rtol, atol, self.max_step_s);
+        }
+        let Some(&t_end) = times.last() else {
+            return Ok(());
+        };
+        let mut next = 0;
+        while next < times.len() && times[next] <= *t {
+            on_sample(next, times[next], y);
+            next += 1;
+        }
+        if !self.first_stage_valid {
+            sys.rhs(*t, y, self.pair.first_stage());
+            self.stats.rhs_evaluations += 1;
+            self.first_stage_valid = true;
+        }
+        if self.h <= 0.0 {
+            self.h = self.max_step_s.min(1e-6);
+        }
+        let exponent = 1.0 / P::ERROR_ORDER - 0.75 * BETA;
+        let log2_error_floor = fast_log2(1e-4);
+        let mut last_rejected = false;
+        while next < times.len() {
+            let remaining = t_end - *t;
+            let h = self.h.min(self.max_step_s).min(remaining);
+            let h_min = 1e-14 * t.abs().max(1.0);
+            if h < h_min && h < remaining {
+                return Err(IntegrateError::StepTooSmall { t_s: *t, h_s: h });
+            }
+            let err = self.pair.attempt(sys, *t, y, h, &self.tolerance);
+            self.stats.rhs_evaluations += P::EVALUATIONS;
+            if !err.is_finite() {
+                // A stage blew up: shrink hard and retry; give up when it cannot help.
+                self.stats.rejected += 1;
+                self.h = h * MAX_SHRINK;
+                last_rejected = true;
+                if self.h < h_min {
+                    return Err(IntegrateError::Diverged { t_s: *t });
+                }
+                continue;
+            }
+            // PI control: h_new = h SAFETY err^-exponent err_previous^BETA, from one
+            // log2 per step.
+            let log2_error = fast_log2(err);
+            if err > 1.0 {
+                self.stats.rejected += 1;
+                let shrink = fast_exp2(exponent * log2_error) / SAFETY;
+                self.h = h / shrink.min(1.0 / MAX_SHRINK);
+                last_rejected = true;
+                continue;
+            }
+            let grow = (fast_exp2(exponent * log2_error - BETA * self.previous_log2_error)
+                / SAFETY)
+                .clamp(1.0 / MAX_GROWTH, 1.0 / MAX_SHRINK);
+            let mut h_next = h / grow;
+            if last_rejected {
+                h_next = h_next.min(h);
+            }
+            self.previous_log2_error = log2_error.max(log2_error_floor);
+            let t_old = *t;
+            *t = if h == remaining { t_end } else { t_old + h };
+            // The continuous extension is only needed when an output falls inside.
+            if times[next] < *t {
+                self.pair.prepare_dense(y, h);
+            }
+            y.copy_from_slice(self.pair.new_state());
+            self.pair.accept();
+            self.stats.steps += 1;
+            if !sys.admissible(y) {
+                return Err(IntegrateError::Diverged { t_s: *t });
+            }
+            while next < times.len() && times[next] <= *t {
+                let theta = ((times[next] - t_old) / h).clamp(0.0, 1.0);
+                let ys = if times[next] == *t {
+                    &*y
+                } else {
+                    self.pair.interpolate(theta)
+                };
+                on_sample(next, times[next], ys);
+                next += 1;
+            }
+            // Keep the controller's proposal even if this step was cut by t_end.
+            if h < remaining || h >= self.h {
+                self.h = h_next;
+            }
+            last_rejected = false;
+        }
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.first_stage_valid = false;
+    }
+
+    fn stats(&self) -> StepStats {
+        self.stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{fast_exp2, fast_log2};
+
+    #[test]
+    fn fast_log2_and_exp2_match_the_library() {
+        for i in -300..=30 {
+            let x = 10f64.powf(f64::from(i) * 0.05) * 1.37;
+            assert!((fast_log2(x) - x.log2()).abs() < 1e-7, "log2 {x}");
+        }
+        for i in -400..=400 {
+            let y = f64::from(i) * 0.037;
+            assert!((fast_exp2(y) / y.exp2() - 1.0).abs() < 1e-7, "exp2 {y}");
+        }
+        assert!(fast_log2(0.0) < -990.0);
+        assert_eq!(fast_log2(1.0), 0.0);
+        assert_eq!(fast_exp2(0.0), 1.0);
+    }
+}
