@@ -44,7 +44,7 @@ pub struct RotorParams {
 
 /// Integration method and its accuracy settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "method", rename_all = "snake_case")]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum IntegratorConfig {
     /// Classic fixed-step 4th-order Runge-Kutta; the step is shortened to divide the
     /// output sample interval exactly.
@@ -324,5 +324,44 @@ mod tests {
         c.operating_point.radial_load_n = f64::INFINITY;
         assert!(c.validate(b).is_err());
         assert!(ModelConfig::from_yaml_str("model: fast").is_err());
+    }
+
+    #[test]
+    fn integrator_sections_parse_and_refuse_unknown_keys() {
+        let parse = |text: &str| serde_norway::from_str::<IntegratorConfig>(text);
+        let rk43 = "{method: rk43, rtol: 1.0e-6, atol_position_m: 1.0e-11, max_step_s: 2.0e-4}";
+        assert_eq!(
+            parse(rk43).unwrap(),
+            IntegratorConfig::Rk43(StepControl {
+                rtol: 1e-6,
+                atol_position_m: 1e-11,
+                max_step_s: 2e-4
+            })
+        );
+        assert_eq!(
+            parse("{method: rk4, step_s: 1.0e-6}").unwrap(),
+            IntegratorConfig::Rk4 { step_s: 1e-6 }
+        );
+        for bad in [
+            "{method: rk4, step_s: 1.0e-6, rtol: 1.0e-6}",
+            "{method: dopri5, rtol: 1.0e-6, atol_position_m: 1.0e-11, max_step_s: 2.0e-4, \
+             step_s: 1.0}",
+            "{method: rk45, rtol: 1.0e-6}",
+        ] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
+        // Each model's default, and null means it.
+        assert!(matches!(
+            IntegratorConfig::default_for(ModelKind::Full),
+            IntegratorConfig::Rk43(_)
+        ));
+        let c =
+            ModelConfig::from_yaml_str(&serde_norway::to_string(&ModelConfig::default()).unwrap())
+                .unwrap();
+        assert_eq!(c.integrator, None);
+        assert_eq!(
+            c.integrator_in_use(),
+            IntegratorConfig::default_for(c.model)
+        );
     }
 }
