@@ -151,6 +151,8 @@ where
 fn split_assignment<'a>(flag: &str, value: &'a str) -> Result<(&'a str, &'a str), RosArgsError> {
     value
         .split_once(":=")
+        // An empty NAME (`-p :=1`) is no assignment either (rcl refuses it too).
+        .filter(|(name, _)| !name.is_empty())
         .ok_or_else(|| RosArgsError::NoAssignment {
             flag: flag.to_string(),
             value: value.to_string(),
@@ -378,6 +380,10 @@ mod tests {
         assert!(matches!(
             parse("--ros-args -r 9x:=y"),
             Err(RosArgsError::BadName { .. })
+        ));
+        assert!(matches!(
+            parse("--ros-args -p :=1"),
+            Err(RosArgsError::NoAssignment { .. })
         ));
         assert!(matches!(
             parse("--ros-args -p a:=[1,x]"),
