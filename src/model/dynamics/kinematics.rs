@@ -314,7 +314,7 @@ mod tests {
         for i in 0..20_000 {
             // Stage times of many small steps, now and then jumping back (outputs).
             // Full-model steps (~4e-7 s) and reduced-model steps (~1e-4 s, up to 0.2
-            // rad of shaft angle: the long series).
+            // rad of shaft angle: beyond the reuse window, exact refreshes).
             let t = if i < 10_000 {
                 1e-6 * f64::from(i) * 0.37 - if i % 7 == 0 { 3e-6 } else { 0.0 }
             } else {

@@ -92,6 +92,8 @@ const SAFETY: f64 = 0.9;
 const BETA: f64 = 0.04;
 const MAX_GROWTH: f64 = 10.0;
 const MAX_SHRINK: f64 = 0.2;
+/// log2 of the smallest error the PI controller remembers (1e-4).
+const LOG2_ERROR_FLOOR: f64 = -13.287_712_379_549_449;
 
 /// log2 x for x >= 0 to ~1e-7 absolute, without a library call (step-size factors need
 /// ~3 digits; `powf` costs as much as a reduced-model right-hand side): the exponent
@@ -172,7 +174,7 @@ impl<P: EmbeddedPair> Adaptive<P> {
             tolerance: Tolerance { rtol, atol },
             max_step_s,
             h: 0.0,
-            previous_log2_error: fast_log2(1e-4),
+            previous_log2_error: LOG2_ERROR_FLOOR,
             first_stage_valid: false,
             pair,
             stats: StepStats::default(),
@@ -222,7 +224,6 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
             self.h = self.max_step_s.min(1e-6);
         }
         let exponent = 1.0 / P::ERROR_ORDER - 0.75 * BETA;
-        let log2_error_floor = fast_log2(1e-4);
         let mut last_rejected = false;
         while next < times.len() {
             let remaining = t_end - *t;
@@ -260,7 +261,7 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
             if last_rejected {
                 h_next = h_next.min(h);
             }
-            self.previous_log2_error = log2_error.max(log2_error_floor);
+            self.previous_log2_error = log2_error.max(LOG2_ERROR_FLOOR);
             let t_old = *t;
             *t = if h == remaining { t_end } else { t_old + h };
             // The continuous extension is only needed when an output falls inside.
@@ -303,7 +304,7 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
 
 #[cfg(test)]
 mod tests {
-    use super::{fast_exp2, fast_log2};
+    use super::{fast_exp2, fast_log2, LOG2_ERROR_FLOOR};
 
     #[test]
     fn fast_log2_and_exp2_match_the_library() {
@@ -318,5 +319,6 @@ mod tests {
         assert!(fast_log2(0.0) < -990.0);
         assert_eq!(fast_log2(1.0), 0.0);
         assert_eq!(fast_exp2(0.0), 1.0);
+        assert!((LOG2_ERROR_FLOOR - 1e-4f64.log2()).abs() < 1e-12);
     }
 }
