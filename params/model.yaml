@@ -24,6 +24,7 @@ config:
     sample_rate_hz: 20000.0
     duration_s: 1.0
     transient_s: 0.05       # discarded start (from the static equilibrium; ~15 decay times)
+    contact_loads: false    # also record the contact loads (bearing simulate --csv does)
   sensor_noise:
     rms_m_s2: 0.0           # white noise added to the housing sensor signal
     seed: 1

@@ -116,6 +116,8 @@ fn config_from(args: &SimulateArgs) -> Result<ModelConfig> {
     if args.housing {
         c.housing = Some(HousingParams::default());
     }
+    // The CSV has the contact-load columns.
+    c.output.contact_loads = args.csv.is_some();
     // The model's default method keeps its tolerances; another method asked for gets
     // its own documented ones.
     let in_use = c.integrator_in_use();
@@ -276,6 +278,9 @@ fn write_csv(path: &Path, r: &Response) -> Result<()> {
         csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
     let s = &r.signals;
     let housing = !s.sensor_accel_m_s2.is_empty();
+    if s.inner_force_n.len() != s.len() {
+        bail!("the simulation recorded no contact loads (output.contact_loads is off)");
+    }
     let mut header = vec![
         "t_s",
         "accel_x_m_s2",

@@ -52,7 +52,7 @@ pub mod simulate;
 pub use contact::{hertz_stiffness, ContactStiffness};
 pub use defect::{Defect, DefectExtent, DefectProfile, DefectSpec};
 pub use dynamics::static_eq_deflection as static_deflection_m;
-pub use dynamics::{HousingParams, Observation};
+pub use dynamics::{ContactTotals, HousingParams, Observation};
 pub use error::{IntegrateError, ModelError};
 pub use expected_lines::{
     defect_amplitude_curve, defect_amplitude_curve_with, expected_line_frequencies, expected_lines,

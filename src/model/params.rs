@@ -118,6 +118,11 @@ pub struct OutputConfig {
     pub duration_s: f64,
     /// Simulated and discarded before recording [s].
     pub transient_s: f64,
+    /// Also record the inner-race contact loads (one more right-hand side evaluation
+    /// per sample: the accelerations alone come free from the integrator's continuous
+    /// extension with DOPRI5). Optional in a configuration, default false.
+    #[serde(default)]
+    pub contact_loads: bool,
 }
 
 /// White Gaussian noise on the housing sensor, from a seeded generator.

@@ -21,9 +21,9 @@ pub struct Signals {
     pub accel_y_m_s2: Vec<f64>,
     /// Housing sensor acceleration with noise [m/s^2]; empty without a housing.
     pub sensor_accel_m_s2: Vec<f64>,
-    /// Sum of the inner contact loads [N].
+    /// Sum of the inner contact loads [N]; empty unless `output.contact_loads`.
     pub inner_force_n: Vec<f64>,
-    /// Largest inner contact load [N].
+    /// Largest inner contact load [N]; empty unless `output.contact_loads`.
     pub max_ball_load_n: Vec<f64>,
 }
 
@@ -88,6 +88,7 @@ pub struct Simulation {
     y: Vec<f64>,
     next_sample: u64,
     sample_rate_hz: f64,
+    contact_loads: bool,
     scratch: Vec<f64>,
     times: Vec<f64>,
     noise: Option<(Xoshiro256PlusPlus, Normal<f64>)>,
@@ -161,6 +162,7 @@ impl Simulation {
             y,
             next_sample: 0,
             sample_rate_hz: config.output.sample_rate_hz,
+            contact_loads: config.output.contact_loads,
             times: Vec::new(),
             noise,
         })
@@ -241,12 +243,17 @@ impl Simulation {
             accel_x_m_s2: Vec::with_capacity(n_samples),
             accel_y_m_s2: Vec::with_capacity(n_samples),
             sensor_accel_m_s2: Vec::new(),
-            inner_force_n: Vec::with_capacity(n_samples),
-            max_ball_load_n: Vec::with_capacity(n_samples),
+            inner_force_n: Vec::new(),
+            max_ball_load_n: Vec::new(),
         };
         let with_housing = self.dynamics.drive().housing.is_some();
         if with_housing {
             out.sensor_accel_m_s2.reserve(n_samples);
+        }
+        let contact_loads = self.contact_loads;
+        if contact_loads {
+            out.inner_force_n.reserve(n_samples);
+            out.max_ball_load_n.reserve(n_samples);
         }
         self.times.clear();
         let first = self.next_sample;
@@ -262,15 +269,17 @@ impl Simulation {
             ..
         } = self;
         let dynamics = &*dynamics;
-        let record = |_: usize, ts: f64, ys: &[f64]| {
-            let o = dynamics.observe(ts, ys, scratch);
+        let record = |_: usize, ts: f64, ys: &[f64], dy: Option<&[f64]>| {
+            let o = dynamics.observe(ts, ys, dy, contact_loads, scratch);
             out.accel_x_m_s2.push(o.accel_x_m_s2);
             out.accel_y_m_s2.push(o.accel_y_m_s2);
             if with_housing {
                 out.sensor_accel_m_s2.push(o.sensor_accel_m_s2);
             }
-            out.inner_force_n.push(o.inner_force_n);
-            out.max_ball_load_n.push(o.max_ball_load_n);
+            if let Some(c) = o.contact {
+                out.inner_force_n.push(c.inner_force_n);
+                out.max_ball_load_n.push(c.max_ball_load_n);
+            }
         };
         match stepper {
             Stepper::Rk4(s) => s.advance(dynamics, t, y, times, record)?,

@@ -1,8 +1,8 @@
-//! Angles as functions of time: shaft and cage phase accumulators with cached sines
-//! and cosines ([`Kinematics`]), the ball on the defect and the defect depth under it
-//! ([`ball_on_defect`]), and the memo of both for stages at equal times
-//! ([`TimeTermsMemo`]).
+//! Angles as functions of time: shaft and cage phase accumulators ([`Kinematics`]),
+//! the ball on the defect and the defect depth under it ([`ball_on_defect`]), and the
+//! memo of both for stages at equal times ([`TimeTermsMemo`]).
 
+use super::sin_cos::sin_cos;
 use super::Drive;
 use crate::model::defect::Defect;
 use std::cell::Cell;
@@ -19,62 +19,9 @@ pub struct Trig {
     pub cos_cage: f64,
 }
 
-/// Above this angle step the sin/cos caches are refreshed exactly; below, the angle
-/// addition with Taylor terms up to d^7 / d^8 is exact to double precision
-/// (d^9 / 9! < 6e-18 at 0.05 rad). The full model calls the right-hand side at shaft
-/// angle steps of ~1e-3 rad, the reduced model at ~2e-2 rad, so one exact `sin_cos`
-/// serves several calls at a few multiplications each. (Longer series to reach
-/// further cost more than `sin_cos`.)
-const TRIG_REUSE_RAD: f64 = 0.05;
-
-/// Taylor coefficients of sin(d) / d and cos(d) in powers of d^2.
-const SIN_TAYLOR: [f64; 4] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0];
-const COS_TAYLOR: [f64; 5] = [1.0, -1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0];
-
-#[inline(always)]
-fn small_sin_cos(d: f64) -> (f64, f64) {
-    let d2 = d * d;
-    // Horner in d^2; the constant coefficients mean no division in the hot path.
-    let s = SIN_TAYLOR.iter().rev().fold(0.0, |acc, &c| acc * d2 + c);
-    let c = COS_TAYLOR.iter().rev().fold(0.0, |acc, &c| acc * d2 + c);
-    (d * s, c)
-}
-
-/// sin and cos of the defect profile's argument ([`Defect::profile_argument`]), cached
-/// like [`Kinematics::trig`]: between two right-hand side calls the argument moves by
-/// a few hundredths of a radian, so one exact `sin_cos` serves several calls.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ProfilePhase(Cell<(f64, f64, f64)>);
-
-impl Default for ProfilePhase {
-    fn default() -> Self {
-        ProfilePhase(Cell::new((f64::NAN, 0.0, 0.0)))
-    }
-}
-
-impl ProfilePhase {
-    /// (sin, cos) of `arg`.
-    #[inline(always)]
-    fn sin_cos(&self, arg: f64) -> (f64, f64) {
-        let (a0, s0, c0) = self.0.get();
-        let d = arg - a0;
-        if d.abs() <= TRIG_REUSE_RAD {
-            let (sd, cd) = small_sin_cos(d);
-            return (s0 * cd + c0 * sd, c0 * cd - s0 * sd);
-        }
-        let (s, c) = arg.sin_cos();
-        self.0.set((arg, s, c));
-        (s, c)
-    }
-}
-
 /// Shaft and cage angles as accumulators: angle(t) = angle0 + rate (t - t0).
-/// Their sines and cosines are cached: the right-hand side is called at times a few
-/// microseconds apart, so one exact `sin_cos` pair serves many calls.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
-    /// (anchor time, trig at the anchor).
-    cache: Cell<(f64, Trig)>,
     t0: f64,
     shaft_angle0: f64,
     cage_angle0: f64,
@@ -89,7 +36,6 @@ impl Kinematics {
     /// At t = 0 both angles are 0 (ball 1 on +x) and the shaft turns at `rpm`.
     pub fn new(rpm: f64, gamma: f64) -> Kinematics {
         let mut k = Kinematics {
-            cache: Cell::new((f64::NAN, Trig::default())),
             t0: 0.0,
             shaft_angle0: 0.0,
             cage_angle0: 0.0,
@@ -115,38 +61,20 @@ impl Kinematics {
     #[inline(always)]
     pub fn trig(&self, t: f64) -> Trig {
         let (shaft, cage) = self.angles(t);
-        let (t_a, a) = self.cache.get();
-        let dt = t - t_a;
-        let (ds, dc) = (self.shaft_rad_s * dt, self.cage_rad_s * dt);
-        if ds.abs() <= TRIG_REUSE_RAD && dc.abs() <= TRIG_REUSE_RAD {
-            let (ss, cs) = small_sin_cos(ds);
-            let (sc, cc) = small_sin_cos(dc);
-            return Trig {
-                shaft_rad: shaft,
-                cage_rad: cage,
-                sin_shaft: a.sin_shaft * cs + a.cos_shaft * ss,
-                cos_shaft: a.cos_shaft * cs - a.sin_shaft * ss,
-                sin_cage: a.sin_cage * cc + a.cos_cage * sc,
-                cos_cage: a.cos_cage * cc - a.sin_cage * sc,
-            };
-        }
-        let (sin_shaft, cos_shaft) = shaft.sin_cos();
-        let (sin_cage, cos_cage) = cage.sin_cos();
-        let exact = Trig {
+        let (sin_shaft, cos_shaft) = sin_cos(shaft);
+        let (sin_cage, cos_cage) = sin_cos(cage);
+        Trig {
             shaft_rad: shaft,
             cage_rad: cage,
             sin_shaft,
             cos_shaft,
             sin_cage,
             cos_cage,
-        };
-        self.cache.set((t, exact));
-        exact
+        }
     }
 
     /// From `t` on, turn at `rpm` (angles stay continuous).
     pub fn set_speed(&mut self, t: f64, rpm: f64) {
-        self.cache.set((f64::NAN, Trig::default()));
         let (s, c) = self.angles(t);
         self.t0 = t;
         self.shaft_angle0 = s.rem_euclid(TAU);
@@ -189,12 +117,7 @@ pub(crate) fn ball_offsets(balls: usize) -> Vec<(f64, f64)> {
 /// The ball nearest the defect and the defect depth under it [m] (0 when no ball is
 /// inside the span). `psi0` is ball 0's angle from the defect centre.
 #[inline(always)]
-pub(crate) fn ball_on_defect(
-    defect: Option<&Defect>,
-    psi0: f64,
-    balls: usize,
-    phase: &ProfilePhase,
-) -> (usize, f64) {
+pub(crate) fn ball_on_defect(defect: Option<&Defect>, psi0: f64, balls: usize) -> (usize, f64) {
     let Some(d) = defect else {
         return (usize::MAX, 0.0);
     };
@@ -207,7 +130,7 @@ pub(crate) fn ball_on_defect(
     // defect centre is psi0 + k spacing, already in [-spacing/2, spacing/2] (no wrap).
     let psi = psi0 + k as f64 * spacing;
     if psi.abs() <= d.half_span_rad() {
-        let (s, c) = phase.sin_cos(d.profile_argument(psi));
+        let (s, c) = sin_cos(d.profile_argument(psi));
         (j, d.depth_from_sin_cos(s, c))
     } else {
         (usize::MAX, 0.0)
@@ -229,7 +152,6 @@ pub(crate) struct TimeTerms {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct TimeTermsMemo {
     last: Cell<Option<(f64, TimeTerms)>>,
-    phase: ProfilePhase,
 }
 
 impl TimeTermsMemo {
@@ -247,7 +169,6 @@ impl TimeTermsMemo {
                 Some(def),
                 wrap_pi(trig.cage_rad - def.start_angle_rad - trig.shaft_rad),
                 balls,
-                &self.phase,
             ),
             None => (usize::MAX, 0.0),
         };
@@ -292,29 +213,11 @@ mod tests {
     }
 
     #[test]
-    fn cached_profile_phase_matches_the_exact_values() {
-        let p = ProfilePhase::default();
-        for i in 0..20_000 {
-            // Arguments creeping up by 3e-3 rad (then 0.1 rad), now and then jumping
-            // back or far ahead.
-            let a = if i < 10_000 { 3e-3 } else { 0.1 } * f64::from(i)
-                - if i % 7 == 0 { 0.01 } else { 0.0 }
-                + if i % 101 == 0 { 40.0 } else { 0.0 };
-            let (s, c) = p.sin_cos(a);
-            assert!(
-                (s - a.sin()).abs() < 1e-14 && (c - a.cos()).abs() < 1e-14,
-                "{a}"
-            );
-        }
-    }
-
-    #[test]
-    fn cached_trig_matches_the_exact_values() {
+    fn trig_matches_the_exact_values() {
         let k = Kinematics::new(1797.0, 0.2);
         for i in 0..20_000 {
-            // Stage times of many small steps, now and then jumping back (outputs).
-            // Full-model steps (~4e-7 s) and reduced-model steps (~1e-4 s, up to 0.2
-            // rad of shaft angle: beyond the reuse window, exact refreshes).
+            // Stage times of full-model steps (~4e-7 s) and reduced-model steps (~1e-4
+            // s), now and then jumping back (outputs).
             let t = if i < 10_000 {
                 1e-6 * f64::from(i) * 0.37 - if i % 7 == 0 { 3e-6 } else { 0.0 }
             } else {

@@ -1,11 +1,13 @@
 //! Equations of motion of the bearing: the [`full`] 2 + Nb DOF model, the [`reduced`]
 //! 2 DOF model and the optional [`housing`]. Shaft and cage angles are phase
-//! accumulators ([`Kinematics`]) so speed may change between integration blocks.
+//! accumulators ([`Kinematics`]) so speed may change between integration blocks; their
+//! sines and cosines come from a table ([`sin_cos`]).
 
 pub mod full;
 pub mod housing;
 mod kinematics;
 pub mod reduced;
+mod sin_cos;
 mod static_eq;
 pub use static_eq::static_deflection_m as static_eq_deflection;
 
@@ -49,16 +51,16 @@ pub struct Observation {
     pub accel_y_m_s2: f64,
     /// Housing sensor (resonator) acceleration [m/s^2]; 0 without a housing.
     pub sensor_accel_m_s2: f64,
-    /// Sum of the inner contact loads [N].
-    pub inner_force_n: f64,
-    /// Largest inner contact load [N].
-    pub max_ball_load_n: f64,
+    /// The contact loads, when asked for.
+    pub contact: Option<ContactTotals>,
 }
 
 /// Contact totals an evaluation of the right-hand side yields besides dy.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct ContactTotals {
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactTotals {
+    /// Sum of the inner contact loads [N].
     pub inner_force_n: f64,
+    /// Largest inner contact load [N].
     pub max_ball_load_n: f64,
 }
 
@@ -93,22 +95,36 @@ impl BearingDynamics {
         }
     }
 
-    /// Accelerations and contact loads at (t, y); `scratch` has [`OdeSystem::dim`] entries.
-    pub fn observe(&self, t: f64, y: &[f64], scratch: &mut [f64]) -> Observation {
-        let (totals, n_dof) = match self {
-            BearingDynamics::Full(m) => (m.evaluate(t, y, scratch), m.dof()),
-            BearingDynamics::Reduced(m) => (m.evaluate(t, y, scratch), 2),
+    /// Accelerations at (t, y), and the contact loads if `contact_loads`. The
+    /// accelerations are read from `dy` = y'(t) when the integrator reports it, else
+    /// from an evaluation of the right-hand side (as are the contact loads); `scratch`
+    /// has [`OdeSystem::dim`] entries.
+    pub fn observe(
+        &self,
+        t: f64,
+        y: &[f64],
+        dy: Option<&[f64]>,
+        contact_loads: bool,
+        scratch: &mut [f64],
+    ) -> Observation {
+        let n_dof = match self {
+            BearingDynamics::Full(m) => m.dof(),
+            BearingDynamics::Reduced(_) => 2,
         };
+        let contact = (contact_loads || dy.is_none()).then(|| match self {
+            BearingDynamics::Full(m) => m.evaluate(t, y, scratch),
+            BearingDynamics::Reduced(m) => m.evaluate(t, y, scratch),
+        });
+        let dy = dy.unwrap_or(scratch);
         let sensor = match &self.drive().housing {
-            Some(_) => scratch[2 * n_dof + housing::SENSOR_VELOCITY],
+            Some(_) => dy[2 * n_dof + housing::SENSOR_VELOCITY],
             None => 0.0,
         };
         Observation {
-            accel_x_m_s2: scratch[n_dof],
-            accel_y_m_s2: scratch[n_dof + 1],
+            accel_x_m_s2: dy[n_dof],
+            accel_y_m_s2: dy[n_dof + 1],
             sensor_accel_m_s2: sensor,
-            inner_force_n: totals.inner_force_n,
-            max_ball_load_n: totals.max_ball_load_n,
+            contact: contact.filter(|_| contact_loads),
         }
     }
 

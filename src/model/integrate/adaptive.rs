@@ -30,10 +30,16 @@ pub trait EmbeddedPair {
     fn new_state(&self) -> &[f64];
     /// Accept the last attempt: its last stage becomes the next first stage.
     fn accept(&mut self);
+    /// Whether [`interpolate`](EmbeddedPair::interpolate) also yields y' (to one
+    /// order less than y); if so, y' at the current point is the first stage.
+    const DENSE_DERIVATIVE: bool;
     /// Coefficients of the continuous extension over the step just attempted from `y`.
     fn prepare_dense(&mut self, y: &[f64], h: f64);
-    /// The interpolated state at fraction `theta` in [0, 1] of that step.
-    fn interpolate(&mut self, theta: f64) -> &[f64];
+    /// The interpolated state at fraction `theta` in [0, 1] of that step of size `h`,
+    /// and y' there when [`DENSE_DERIVATIVE`](EmbeddedPair::DENSE_DERIVATIVE).
+    fn interpolate(&mut self, theta: f64, h: f64) -> (&[f64], Option<&[f64]>);
+    /// f at the current point (after [`accept`](EmbeddedPair::accept)).
+    fn current_derivative(&self) -> &[f64];
 }
 
 /// The vectors of a pair with `S` stages (the last one FSAL) and `D` coefficient
@@ -45,6 +51,8 @@ pub struct Stages<const S: usize, const D: usize> {
     pub stage: Vec<f64>,
     pub dense: [Vec<f64>; D],
     pub out: Vec<f64>,
+    /// y' of the continuous extension (pairs with a differentiable one).
+    pub out_derivative: Vec<f64>,
 }
 
 impl<const S: usize, const D: usize> Stages<S, D> {
@@ -56,6 +64,7 @@ impl<const S: usize, const D: usize> Stages<S, D> {
             stage: vec![0.0; n],
             dense: std::array::from_fn(|_| vec![0.0; n]),
             out: vec![0.0; n],
+            out_derivative: vec![0.0; n],
         }
     }
 
@@ -198,7 +207,7 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
     ) -> Result<(), IntegrateError>
     where
         S: OdeSystem + ?Sized,
-        F: FnMut(usize, f64, &[f64]),
+        F: FnMut(usize, f64, &[f64], Option<&[f64]>),
     {
         let n = y.len();
         if self.tolerance.atol.len() != n {
@@ -210,15 +219,16 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
         let Some(&t_end) = times.last() else {
             return Ok(());
         };
-        let mut next = 0;
-        while next < times.len() && times[next] <= *t {
-            on_sample(next, times[next], y);
-            next += 1;
-        }
         if !self.first_stage_valid {
             sys.rhs(*t, y, self.pair.first_stage());
             self.stats.rhs_evaluations += 1;
             self.first_stage_valid = true;
+        }
+        let mut next = 0;
+        while next < times.len() && times[next] <= *t {
+            let dy = P::DENSE_DERIVATIVE.then(|| self.pair.current_derivative());
+            on_sample(next, times[next], y, dy);
+            next += 1;
         }
         if self.h <= 0.0 {
             self.h = self.max_step_s.min(1e-6);
@@ -276,12 +286,13 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
             }
             while next < times.len() && times[next] <= *t {
                 let theta = ((times[next] - t_old) / h).clamp(0.0, 1.0);
-                let ys = if times[next] == *t {
-                    &*y
+                let (ys, dy) = if times[next] == *t {
+                    let dy = P::DENSE_DERIVATIVE.then(|| self.pair.current_derivative());
+                    (&*y, dy)
                 } else {
-                    self.pair.interpolate(theta)
+                    self.pair.interpolate(theta, h)
                 };
-                on_sample(next, times[next], ys);
+                on_sample(next, times[next], ys, dy);
                 next += 1;
             }
             // Keep the controller's proposal even if this step was cut by t_end.

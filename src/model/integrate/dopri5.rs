@@ -54,6 +54,7 @@ pub struct Dp54(Stages<7, 5>);
 impl EmbeddedPair for Dp54 {
     const ERROR_ORDER: f64 = 5.0;
     const EVALUATIONS: u64 = 6;
+    const DENSE_DERIVATIVE: bool = true;
 
     fn with_dim(n: usize) -> Dp54 {
         Dp54(Stages::with_dim(n))
@@ -121,11 +122,22 @@ impl EmbeddedPair for Dp54 {
         self.0.accept();
     }
 
+    #[inline]
     fn prepare_dense(&mut self, y: &[f64], h: f64) {
+        let n = y.len();
         let [k1, _, k3, k4, k5, k6, k7] = &self.0.k;
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        let y_new = &self.0.y_new[..n];
         let [r1, r2, r3, r4, r5] = &mut self.0.dense;
-        for i in 0..y.len() {
-            let dy = self.0.y_new[i] - y[i];
+        let (r1, r2, r3, r4, r5) = (
+            &mut r1[..n],
+            &mut r2[..n],
+            &mut r3[..n],
+            &mut r4[..n],
+            &mut r5[..n],
+        );
+        for i in 0..n {
+            let dy = y_new[i] - y[i];
             let bspl = h * k1[i] - dy;
             r1[i] = y[i];
             r2[i] = dy;
@@ -136,12 +148,29 @@ impl EmbeddedPair for Dp54 {
         }
     }
 
-    fn interpolate(&mut self, theta: f64) -> &[f64] {
+    #[inline]
+    fn interpolate(&mut self, theta: f64, h: f64) -> (&[f64], Option<&[f64]>) {
+        // y = r1 + theta p, p = r2 + (1 - theta) q, q = r3 + theta r, r = r4 + (1 - theta) r5,
+        // and d/dt = (1 / h) d/dtheta of it.
         let t1 = 1.0 - theta;
+        let inv_h = 1.0 / h;
+        let n = self.0.out.len();
         let [r1, r2, r3, r4, r5] = &self.0.dense;
-        for i in 0..self.0.out.len() {
-            self.0.out[i] = r1[i] + theta * (r2[i] + t1 * (r3[i] + theta * (r4[i] + t1 * r5[i])));
+        let (r1, r2, r3, r4, r5) = (&r1[..n], &r2[..n], &r3[..n], &r4[..n], &r5[..n]);
+        let (out, out_dy) = (&mut self.0.out[..n], &mut self.0.out_derivative[..n]);
+        for i in 0..n {
+            let r = r4[i] + t1 * r5[i];
+            let q = r3[i] + theta * r;
+            let p = r2[i] + t1 * q;
+            out[i] = r1[i] + theta * p;
+            let dq = r - theta * r5[i];
+            let dp = t1 * dq - q;
+            out_dy[i] = (p + theta * dp) * inv_h;
         }
-        &self.0.out
+        (out, Some(out_dy))
+    }
+
+    fn current_derivative(&self) -> &[f64] {
+        &self.0.k[0]
     }
 }

@@ -41,8 +41,11 @@ pub struct StepStats {
 /// A one-step method that advances (t, y) and reports the solution at output times.
 pub trait Integrator {
     /// Advance from `*t` through each time of `times` (increasing, > `*t` except that
-    /// the first may equal it), calling `on_sample(i, times[i], y_at_time)`. On return
-    /// `*t` is the last time and `y` the state there.
+    /// the first may equal it), calling `on_sample(i, times[i], y_at_time, dy)`, where
+    /// `dy` is y' there from the method's continuous extension when that is accurate
+    /// to one order less than y ([`Dopri5`]: the derivative of its 4th-order
+    /// continuous extension), else `None` (evaluate f for it). On return `*t` is the
+    /// last time and `y` the state there.
     fn advance<S, F>(
         &mut self,
         sys: &S,
@@ -53,7 +56,7 @@ pub trait Integrator {
     ) -> Result<(), IntegrateError>
     where
         S: OdeSystem + ?Sized,
-        F: FnMut(usize, f64, &[f64]);
+        F: FnMut(usize, f64, &[f64], Option<&[f64]>);
 
     /// Forget cached derivatives (call after the system's parameters changed).
     fn reset(&mut self);
@@ -78,17 +81,27 @@ mod tests {
         }
     }
 
-    fn max_error<I: Integrator>(integ: &mut I, w: f64) -> f64 {
-        let times: Vec<f64> = (0..=100).map(|i| i as f64 * 0.01).collect();
+    /// Largest error of the sampled x = cos(w t) and, where the method reports one, of
+    /// the sampled x' / w = -sin(w t).
+    fn max_errors<I: Integrator>(integ: &mut I, w: f64) -> (f64, Option<f64>) {
+        let times: Vec<f64> = (0..=100).map(|i| i as f64 * 0.0101).collect();
         let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-        let mut err: f64 = 0.0;
+        let (mut err, mut err_dy): (f64, Option<f64>) = (0.0, None);
         integ
-            .advance(&Oscillator(w), &mut t, &mut y, &times, |_, t, y| {
+            .advance(&Oscillator(w), &mut t, &mut y, &times, |_, t, y, dy| {
                 err = err.max((y[0] - (w * t).cos()).abs());
+                if let Some(dy) = dy {
+                    let e = (dy[0] / w + (w * t).sin()).abs();
+                    err_dy = Some(err_dy.unwrap_or(0.0).max(e));
+                }
             })
             .unwrap();
-        assert!((t - 1.0).abs() < 1e-15);
-        err
+        assert!((t - 1.01).abs() < 1e-15);
+        (err, err_dy)
+    }
+
+    fn max_error<I: Integrator>(integ: &mut I, w: f64) -> f64 {
+        max_errors(integ, w).0
     }
 
     #[test]
@@ -107,6 +120,26 @@ mod tests {
         let tight = max_error(&mut Dopri5::new(1e-8, vec![1e-11; 2], 1.0), w);
         assert!(loose < 1e-3, "{loose}");
         assert!(tight < loose / 50.0, "{tight} vs {loose}");
+    }
+
+    #[test]
+    fn dopri5_reports_the_derivative_of_its_dense_output() {
+        let w = 50.0;
+        let derivative_error = |rtol: f64, atol: f64| {
+            let (e, e_dy) = max_errors(&mut Dopri5::new(rtol, vec![atol; 2], 1.0), w);
+            (e, e_dy.expect("DOPRI5 reports y'"))
+        };
+        let (loose, loose_dy) = derivative_error(1e-5, 1e-8);
+        let (_, tight_dy) = derivative_error(1e-8, 1e-11);
+        // The derivative is one order below the solution: within a few times its error,
+        // and it converges as the tolerance tightens.
+        assert!(loose_dy < 10.0 * loose.max(1e-6), "{loose_dy} vs {loose}");
+        assert!(tight_dy < loose_dy / 20.0, "{tight_dy} vs {loose_dy}");
+        // Pairs whose extension is only cubic Hermite leave y' to the caller.
+        assert!(max_errors(&mut Rk43::new(1e-5, vec![1e-8; 2], 1.0), w)
+            .1
+            .is_none());
+        assert!(max_errors(&mut Rk4::new(1e-3), w).1.is_none());
     }
 
     #[test]
@@ -154,7 +187,7 @@ mod tests {
         let times: Vec<f64> = (1..=1000).map(|i| i as f64 * 0.01).collect();
         let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
         let err = Rk4::new(1e-2)
-            .advance(&Oscillator(1000.0), &mut t, &mut y, &times, |_, _, _| {})
+            .advance(&Oscillator(1000.0), &mut t, &mut y, &times, |_, _, _, _| {})
             .unwrap_err();
         match err {
             IntegrateError::Diverged { t_s } => assert!(t_s > 0.0 && t_s <= 10.0, "{t_s}"),

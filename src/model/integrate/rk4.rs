@@ -82,7 +82,7 @@ impl Integrator for Rk4 {
     ) -> Result<(), IntegrateError>
     where
         S: OdeSystem + ?Sized,
-        F: FnMut(usize, f64, &[f64]),
+        F: FnMut(usize, f64, &[f64], Option<&[f64]>),
     {
         self.resize(y.len());
         for (i, &t_out) in times.iter().enumerate() {
@@ -101,7 +101,7 @@ impl Integrator for Rk4 {
                 }
                 *t = t_out;
             }
-            on_sample(i, t_out, y);
+            on_sample(i, t_out, y, None);
         }
         Ok(())
     }

@@ -23,6 +23,8 @@ pub struct Rk43Pair(Stages<5, 4>);
 impl EmbeddedPair for Rk43Pair {
     const ERROR_ORDER: f64 = 4.0;
     const EVALUATIONS: u64 = 4;
+    /// The cubic Hermite extension's derivative is only 2nd order in h.
+    const DENSE_DERIVATIVE: bool = false;
 
     fn with_dim(n: usize) -> Rk43Pair {
         Rk43Pair(Stages::with_dim(n))
@@ -92,12 +94,16 @@ impl EmbeddedPair for Rk43Pair {
         }
     }
 
-    fn interpolate(&mut self, theta: f64) -> &[f64] {
+    fn interpolate(&mut self, theta: f64, _h: f64) -> (&[f64], Option<&[f64]>) {
         let t1 = 1.0 - theta;
         let [r1, r2, r3, r4] = &self.0.dense;
         for i in 0..self.0.out.len() {
             self.0.out[i] = r1[i] + theta * (r2[i] + t1 * (r3[i] + theta * r4[i]));
         }
-        &self.0.out
+        (&self.0.out, None)
+    }
+
+    fn current_derivative(&self) -> &[f64] {
+        &self.0.k[0]
     }
 }
