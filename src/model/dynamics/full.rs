@@ -7,7 +7,7 @@
 //! m_r x'' = -sum Q_in cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_in sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
+use super::{admissible_state, ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -148,8 +148,7 @@ impl FullModel {
     }
 
     pub(super) fn admissible(&self, y: &[f64]) -> bool {
-        let n = self.dof();
-        y.iter().all(|v| v.is_finite()) && y[..n].iter().all(|v| v.abs() < self.position_limit_m)
+        admissible_state(y, self.dof(), self.position_limit_m)
     }
 }
 

@@ -64,6 +64,18 @@ pub struct ContactTotals {
     pub max_ball_load_n: f64,
 }
 
+/// All of `y` finite and its first `positions` entries (the displacements) within
+/// +-`limit_m`. Without early exits, so it vectorises: the integrators ask after every
+/// step.
+#[inline]
+pub(crate) fn admissible_state(y: &[f64], positions: usize, limit_m: f64) -> bool {
+    let finite = y.iter().fold(true, |ok, v| ok & v.is_finite());
+    let inside = y[..positions]
+        .iter()
+        .fold(true, |ok, v| ok & (v.abs() < limit_m));
+    finite & inside
+}
+
 /// Either bearing model behind one interface.
 #[derive(Debug, Clone)]
 pub enum BearingDynamics {

@@ -5,7 +5,7 @@
 //! m_r x'' = -sum Q_j cos theta_j - c_r x' + F_u cos(theta_s),
 //! m_r y'' = -sum Q_j sin theta_j - c_r y' + W + F_u sin(theta_s).
 
-use super::{ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
+use super::{admissible_state, ball_offsets, housing, ContactTotals, Drive, TimeTermsMemo};
 use crate::bearing::Bearing;
 use crate::model::contact::ContactStiffness;
 use crate::model::integrate::OdeSystem;
@@ -92,7 +92,7 @@ impl ReducedModel {
     }
 
     pub(super) fn admissible(&self, y: &[f64]) -> bool {
-        y.iter().all(|v| v.is_finite()) && y[..2].iter().all(|v| v.abs() < self.position_limit_m)
+        admissible_state(y, 2, self.position_limit_m)
     }
 }
 

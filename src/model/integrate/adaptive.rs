@@ -4,6 +4,26 @@
 
 use super::{IntegrateError, Integrator, OdeSystem, StepStats};
 
+/// `$body` with `$n` bound to the state size `$len`, as a constant for the bearing
+/// models' sizes (4: reduced; 10: reduced with the housing), so the loops over it in
+/// inlined code unroll (~5 % of the reduced model's run time).
+macro_rules! with_model_sizes {
+    ($len:expr, $n:ident => $body:expr) => {
+        match $len {
+            4 => {
+                let $n = 4;
+                $body
+            }
+            10 => {
+                let $n = 10;
+                $body
+            }
+            $n => $body,
+        }
+    };
+}
+pub(crate) use with_model_sizes;
+
 /// One embedded Runge-Kutta pair with first-same-as-last stages and a continuous
 /// extension. The pair owns its stage vectors; [`Adaptive`] owns the control.
 pub trait EmbeddedPair {
@@ -87,12 +107,25 @@ impl Tolerance {
     pub fn scaled_rms(&self, y: &[f64], y_new: &[f64], err: impl Fn(usize) -> f64) -> f64 {
         let n = y.len();
         let (atol, y_new) = (&self.atol[..n], &y_new[..n]);
-        let mut sum = 0.0;
-        for i in 0..n {
-            let e = err(i) / (atol[i] + self.rtol * y[i].abs().max(y_new[i].abs()));
-            sum += e * e;
+        let scaled = |i: usize| {
+            // Plain comparison, not f64::max: a NaN here makes the norm NaN (rejected).
+            let (a, b) = (y[i].abs(), y_new[i].abs());
+            let e = err(i) / (atol[i] + self.rtol * if a > b { a } else { b });
+            e * e
+        };
+        // Four partial sums: independent lanes the compiler can vectorise (the divisions
+        // are most of this norm's cost).
+        let mut lanes = [0.0; 4];
+        let whole = n - n % 4;
+        for i in (0..whole).step_by(4) {
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                *lane += scaled(i + l);
+            }
         }
-        (sum / n as f64).sqrt()
+        for i in whole..n {
+            lanes[i - whole] += scaled(i);
+        }
+        (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) / n as f64).sqrt()
     }
 }
 

@@ -2,7 +2,7 @@
 //! DOPRI5): seven stages, first same as last, and its 4th-order continuous extension.
 //! [`Dopri5`] is the pair under [`Adaptive`] step-size control.
 
-use super::adaptive::{Adaptive, EmbeddedPair, Stages, Tolerance};
+use super::adaptive::{with_model_sizes, Adaptive, EmbeddedPair, Stages, Tolerance};
 use super::OdeSystem;
 
 const C2: f64 = 1.0 / 5.0;
@@ -51,29 +51,19 @@ pub type Dopri5 = Adaptive<Dp54>;
 #[derive(Debug, Clone)]
 pub struct Dp54(Stages<7, 5>);
 
-impl EmbeddedPair for Dp54 {
-    const ERROR_ORDER: f64 = 5.0;
-    const EVALUATIONS: u64 = 6;
-    const DENSE_DERIVATIVE: bool = true;
-
-    fn with_dim(n: usize) -> Dp54 {
-        Dp54(Stages::with_dim(n))
-    }
-
-    fn first_stage(&mut self) -> &mut [f64] {
-        &mut self.0.k[0]
-    }
-
+impl Dp54 {
+    /// One attempt on the first `n` components (n = y.len(), a constant where inlined).
     #[inline(always)]
-    fn attempt<S: OdeSystem + ?Sized>(
+    fn attempt_n<S: OdeSystem + ?Sized>(
         &mut self,
+        n: usize,
         sys: &S,
         t: f64,
         y: &[f64],
         h: f64,
         tolerance: &Tolerance,
     ) -> f64 {
-        let n = y.len();
+        let y = &y[..n];
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.0.k;
         // Slices of exactly n elements: the bounds checks vanish from the loops.
         let (k1, s) = (&k1[..n], &mut self.0.stage[..n]);
@@ -113,6 +103,32 @@ impl EmbeddedPair for Dp54 {
             h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
         })
     }
+}
+
+impl EmbeddedPair for Dp54 {
+    const ERROR_ORDER: f64 = 5.0;
+    const EVALUATIONS: u64 = 6;
+    const DENSE_DERIVATIVE: bool = true;
+
+    fn with_dim(n: usize) -> Dp54 {
+        Dp54(Stages::with_dim(n))
+    }
+
+    fn first_stage(&mut self) -> &mut [f64] {
+        &mut self.0.k[0]
+    }
+
+    #[inline(always)]
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        tolerance: &Tolerance,
+    ) -> f64 {
+        with_model_sizes!(y.len(), n => self.attempt_n(n, sys, t, y, h, tolerance))
+    }
 
     fn new_state(&self) -> &[f64] {
         &self.0.y_new
@@ -150,11 +166,11 @@ impl EmbeddedPair for Dp54 {
 
     #[inline]
     fn interpolate(&mut self, theta: f64, h: f64) -> (&[f64], Option<&[f64]>) {
+        let n = self.0.out.len();
         // y = r1 + theta p, p = r2 + (1 - theta) q, q = r3 + theta r, r = r4 + (1 - theta) r5,
         // and d/dt = (1 / h) d/dtheta of it.
         let t1 = 1.0 - theta;
         let inv_h = 1.0 / h;
-        let n = self.0.out.len();
         let [r1, r2, r3, r4, r5] = &self.0.dense;
         let (r1, r2, r3, r4, r5) = (&r1[..n], &r2[..n], &r3[..n], &r4[..n], &r5[..n]);
         let (out, out_dy) = (&mut self.0.out[..n], &mut self.0.out_derivative[..n]);
