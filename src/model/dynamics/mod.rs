@@ -186,3 +186,25 @@ impl OdeSystem for BearingDynamics {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::admissible_state;
+
+    #[test]
+    fn admissible_means_finite_with_displacements_inside_the_limit() {
+        let y = [1e-6, -2e-6, 5.0, -7.0];
+        assert!(admissible_state(&y, 2, 1e-5));
+        // A displacement beyond the limit; a velocity (not limited) that is large.
+        assert!(!admissible_state(&[1e-6, -2e-5, 0.0, 0.0], 2, 1e-5));
+        assert!(admissible_state(&[1e-6, 0.0, 1e9, 0.0], 2, 1e-5));
+        // Anything non-finite, displacement or velocity.
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..4 {
+                let mut z = y;
+                z[k] = bad;
+                assert!(!admissible_state(&z, 2, 1e-5), "{k}: {bad}");
+            }
+        }
+    }
+}
