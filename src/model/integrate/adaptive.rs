@@ -107,23 +107,26 @@ impl Tolerance {
     pub fn scaled_rms(&self, y: &[f64], y_new: &[f64], err: impl Fn(usize) -> f64) -> f64 {
         let n = y.len();
         let (atol, y_new) = (&self.atol[..n], &y_new[..n]);
-        let scaled = |i: usize| {
-            // Plain comparison, not f64::max: a NaN here makes the norm NaN (rejected).
-            let (a, b) = (y[i].abs(), y_new[i].abs());
-            let e = err(i) / (atol[i] + self.rtol * if a > b { a } else { b });
-            e * e
-        };
+        // (e_i / scale_i)^2, with a plain comparison, not f64::max: a NaN here makes the
+        // norm NaN (the step is rejected).
+        #[inline(always)]
+        fn square(e: f64, atol: f64, rtol: f64, y: f64, y_new: f64) -> f64 {
+            let (a, b) = (y.abs(), y_new.abs());
+            let q = e / (atol + rtol * if a > b { a } else { b });
+            q * q
+        }
         // Four partial sums: independent lanes the compiler can vectorise (the divisions
         // are most of this norm's cost).
         let mut lanes = [0.0; 4];
         let whole = n - n % 4;
         for i in (0..whole).step_by(4) {
             for (l, lane) in lanes.iter_mut().enumerate() {
-                *lane += scaled(i + l);
+                let k = i + l;
+                *lane += square(err(k), atol[k], self.rtol, y[k], y_new[k]);
             }
         }
-        for i in whole..n {
-            lanes[i - whole] += scaled(i);
+        for k in whole..n {
+            lanes[k - whole] += square(err(k), atol[k], self.rtol, y[k], y_new[k]);
         }
         (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) / n as f64).sqrt()
     }
