@@ -46,7 +46,8 @@ integrator_defaults:
     atol_position_m: 3.0e-11
     max_step_s: 2.0e-4
   reduced:
-    # No ball modes: the step follows accuracy (~1e-4 s), where 5th order pays.
+    # No ball modes: the step follows accuracy (~1e-4 s), where 5th order pays; the
+    # output accelerations come free from DOPRI5's continuous extension.
     method: dopri5
     rtol: 1.0e-6
     atol_position_m: 1.0e-11
