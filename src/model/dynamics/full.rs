@@ -70,9 +70,15 @@ impl FullModel {
         (0..self.balls).map(move |j| cage + j as f64 * self.spacing_rad)
     }
 
-    /// dy = f(t, y); returns the contact totals.
+    /// dy = f(t, y); returns the contact totals when `TOTALS` (else zeros: the
+    /// integrators do not need them).
     #[inline]
-    pub(crate) fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> ContactTotals {
+    pub(crate) fn evaluate<const TOTALS: bool>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> ContactTotals {
         let nb = self.balls;
         let n = 2 + nb;
         let d = &self.drive;
@@ -115,8 +121,10 @@ impl FullModel {
             fv += q_in * sj;
             hu += q_out * cj;
             hv += q_out * sj;
-            total += q_in;
-            max_q = max_q.max(q_in);
+            if TOTALS {
+                total += q_in;
+                max_q = max_q.max(q_in);
+            }
         }
         let (fx, fy) = (fu * c - fv * s, fu * s + fv * c);
         let f_u = d.imbalance_kg_m * d.kinematics.shaft_rad_s * d.kinematics.shaft_rad_s;
@@ -164,7 +172,7 @@ impl OdeSystem for FullModel {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.evaluate(t, y, dy);
+        self.evaluate::<false>(t, y, dy);
     }
 
     fn admissible(&self, y: &[f64]) -> bool {

@@ -124,8 +124,8 @@ impl BearingDynamics {
             BearingDynamics::Reduced(_) => 2,
         };
         let contact = (contact_loads || dy.is_none()).then(|| match self {
-            BearingDynamics::Full(m) => m.evaluate(t, y, scratch),
-            BearingDynamics::Reduced(m) => m.evaluate(t, y, scratch),
+            BearingDynamics::Full(m) => m.evaluate::<true>(t, y, scratch),
+            BearingDynamics::Reduced(m) => m.evaluate::<true>(t, y, scratch),
         });
         let dy = dy.unwrap_or(scratch);
         let sensor = match &self.drive().housing {

@@ -46,9 +46,15 @@ impl ReducedModel {
         (0..self.balls).map(move |j| cage + j as f64 * self.spacing_rad)
     }
 
-    /// dy = f(t, y); returns the contact totals.
+    /// dy = f(t, y); returns the contact totals when `TOTALS` (else zeros: the
+    /// integrators do not need them).
     #[inline]
-    pub(crate) fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> ContactTotals {
+    pub(crate) fn evaluate<const TOTALS: bool>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> ContactTotals {
         let d = &self.drive;
         let terms = self.time_terms.at(d, self.balls, t);
         let tr = terms.trig;
@@ -66,8 +72,10 @@ impl ReducedModel {
                 let q = self.k_series * a * a.sqrt();
                 fu += q * cj;
                 fv += q * sj;
-                total += q;
-                max_q = max_q.max(q);
+                if TOTALS {
+                    total += q;
+                    max_q = max_q.max(q);
+                }
             }
         }
         let (fx, fy) = (fu * c - fv * s, fu * s + fv * c);
@@ -107,7 +115,7 @@ impl OdeSystem for ReducedModel {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.evaluate(t, y, dy);
+        self.evaluate::<false>(t, y, dy);
     }
 
     fn admissible(&self, y: &[f64]) -> bool {
