@@ -141,58 +141,43 @@ const MAX_SHRINK: f64 = 0.2;
 const LOG2_ERROR_FLOOR: f64 = -13.287_712_379_549_449;
 
 /// log2 x for x >= 0 to ~1e-7 absolute, without a library call (step-size factors need
-/// ~3 digits; `powf` costs as much as a reduced-model right-hand side): the exponent
-/// bits plus the atanh series of the mantissa. Zero and denormals count as 1e-300.
+/// ~3 digits; `powf` costs as much as a reduced-model right-hand side, and the next step
+/// waits for this): the exponent bits plus a short atanh series of the mantissa, in
+/// Estrin form. Zero and denormals count as 1e-300.
 #[inline]
 fn fast_log2(x: f64) -> f64 {
     const MANTISSA: u64 = 0x000f_ffff_ffff_ffff;
     const ONE: u64 = 0x3ff0_0000_0000_0000;
-    // atanh(t) / t in powers of t^2.
-    const ATANH: [f64; 7] = [
-        1.0,
-        1.0 / 3.0,
-        1.0 / 5.0,
-        1.0 / 7.0,
-        1.0 / 9.0,
-        1.0 / 11.0,
-        1.0 / 13.0,
-    ];
     let bits = x.max(1e-300).to_bits();
-    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let m = f64::from_bits((bits & MANTISSA) | ONE);
-    // log2 m = 2 atanh(t) / ln 2, t = (m - 1) / (m + 1) in [0, 1/3): error ~ t^15 / 15.
+    let mut exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mut m = f64::from_bits((bits & MANTISSA) | ONE);
+    // m in [sqrt(1/2), sqrt(2)): t below 0.172.
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        exponent += 1;
+    }
+    // log2 m = 2 atanh(t) / ln 2, t = (m - 1) / (m + 1); atanh(t) / t = 1 + s/3 + s^2/5
+    // + s^3/7 with s = t^2, error ~ s^4 / 9 < 1e-7.
     let t = (m - 1.0) / (m + 1.0);
-    let atanh = t * ATANH.iter().rev().fold(0.0, |acc, &c| acc * t * t + c);
-    exponent as f64 + 2.0 * std::f64::consts::LOG2_E * atanh
+    let s = t * t;
+    let series = (1.0 + s * (1.0 / 3.0)) + (s * s) * (1.0 / 5.0 + s * (1.0 / 7.0));
+    exponent as f64 + 2.0 * std::f64::consts::LOG2_E * t * series
 }
 
 /// 2^y to ~1e-8 relative (|y| < 1000), without a library call: 2^k from the exponent
-/// bits, 2^f from a polynomial.
+/// bits, 2^f from a degree-7 polynomial in Estrin form.
 #[inline]
 fn fast_exp2(y: f64) -> f64 {
-    // e^z in powers of z.
-    const EXP: [f64; 10] = [
-        1.0,
-        1.0,
-        1.0 / 2.0,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5040.0,
-        1.0 / 40_320.0,
-        1.0 / 362_880.0,
-    ];
-    // k = floor(y) by truncation (no rounding instruction on baseline x86-64).
-    let mut k = y as i64;
-    let mut f = y - k as f64;
-    if f < 0.0 {
-        f += 1.0;
-        k -= 1;
-    }
-    // 2^f = e^z, z in [0, ln 2): error ~ z^10 / 10! < 1e-8.
+    // k = nearest integer to y by truncation (no rounding instruction on baseline
+    // x86-64), f in [-1/2, 1/2].
+    let k = (y + 0.5f64.copysign(y)) as i64;
+    let f = y - k as f64;
+    // 2^f = e^z, |z| <= ln 2 / 2: the first omitted term z^8 / 8! is below 6e-9.
     let z = f * std::f64::consts::LN_2;
-    let two_f = EXP.iter().rev().fold(0.0, |acc, &c| acc * z + c);
+    let z2 = z * z;
+    let low = (1.0 + z) + z2 * (1.0 / 2.0 + z * (1.0 / 6.0));
+    let high = (1.0 / 24.0 + z * (1.0 / 120.0)) + z2 * (1.0 / 720.0 + z * (1.0 / 5040.0));
+    let two_f = low + (z2 * z2) * high;
     two_f * f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
 }
 
