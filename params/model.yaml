@@ -35,8 +35,9 @@ config:
 # atol_position_m for positions and atol_position_m x 2 pi x (the highest mode
 # frequency of that DOF) for velocities. Each passes the convergence tests
 # (tests/model_convergence.rs: 10x tighter and fine fixed-step RK4 agree within 1 % on
-# 1xBPFI) with margin: measured 0.1 % (full) and 0.2-0.4 % (reduced). ARCHITECTURE.md
-# says why the two models use different methods.
+# 1xBPFI) with margin: measured 0.1-0.25 % (full) and 0.2-0.45 % (reduced); the figure
+# moves with ulp-level changes (the defect's contact losses). ARCHITECTURE.md says why
+# the two models use different methods.
 integrator_defaults:
   full:
     # The ball modes (20-60 kHz, ~5 % damped) hold the step near 1e-5 s: RK4 is stable

@@ -1,7 +1,6 @@
 //! sin and cos of the model's angles (shaft, cage, defect profile) from a table of
-//! 256 exact values per turn and a short Taylor series, about a third the cost of the
-//! library's `sin_cos` and without state: the right-hand side needs three of them at
-//! every stage time.
+//! 256 exact values per turn and a short Taylor series: inlined, without a library call
+//! and without state (the right-hand side needs three of them at every stage time).
 
 use std::f64::consts::TAU;
 
