@@ -107,6 +107,23 @@ impl BearingDynamics {
         }
     }
 
+    /// Mechanical degrees of freedom (rotor x, y and, in the full model, one per ball).
+    fn dof(&self) -> usize {
+        match self {
+            BearingDynamics::Full(m) => m.dof(),
+            BearingDynamics::Reduced(_) => 2,
+        }
+    }
+
+    /// dy = f(t, y), and the contact totals when `TOTALS`.
+    #[inline]
+    fn evaluate<const TOTALS: bool>(&self, t: f64, y: &[f64], dy: &mut [f64]) -> ContactTotals {
+        match self {
+            BearingDynamics::Full(m) => m.evaluate::<TOTALS>(t, y, dy),
+            BearingDynamics::Reduced(m) => m.evaluate::<TOTALS>(t, y, dy),
+        }
+    }
+
     /// Accelerations at (t, y), and the contact loads if `contact_loads`. The
     /// accelerations are read from `dy` = y'(t) when the integrator reports it, else
     /// from an evaluation of the right-hand side (as are the contact loads); `scratch`
@@ -119,14 +136,15 @@ impl BearingDynamics {
         contact_loads: bool,
         scratch: &mut [f64],
     ) -> Observation {
-        let n_dof = match self {
-            BearingDynamics::Full(m) => m.dof(),
-            BearingDynamics::Reduced(_) => 2,
+        let n_dof = self.dof();
+        let contact = match (contact_loads, dy) {
+            (true, _) => Some(self.evaluate::<true>(t, y, scratch)),
+            (false, None) => {
+                self.evaluate::<false>(t, y, scratch);
+                None
+            }
+            (false, Some(_)) => None,
         };
-        let contact = (contact_loads || dy.is_none()).then(|| match self {
-            BearingDynamics::Full(m) => m.evaluate::<true>(t, y, scratch),
-            BearingDynamics::Reduced(m) => m.evaluate::<true>(t, y, scratch),
-        });
         let dy = dy.unwrap_or(scratch);
         let sensor = match &self.drive().housing {
             Some(_) => dy[2 * n_dof + housing::SENSOR_VELOCITY],
@@ -143,11 +161,11 @@ impl BearingDynamics {
     /// Per-component factor on the position tolerance: 1 for positions, 2 pi f for
     /// velocities, f the highest mode frequency of that DOF.
     pub fn tolerance_scales(&self) -> Vec<f64> {
-        let (n_dof, mut v) = match self {
-            BearingDynamics::Full(m) => (m.dof(), m.tolerance_scales()),
-            BearingDynamics::Reduced(m) => (2, m.tolerance_scales()),
+        let mut v = match self {
+            BearingDynamics::Full(m) => m.tolerance_scales(),
+            BearingDynamics::Reduced(m) => m.tolerance_scales(),
         };
-        debug_assert_eq!(v.len(), 2 * n_dof);
+        debug_assert_eq!(v.len(), 2 * self.dof());
         if let Some(h) = &self.drive().housing {
             v.extend_from_slice(&h.tolerance_scales());
         }
@@ -173,10 +191,7 @@ impl OdeSystem for BearingDynamics {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        match self {
-            BearingDynamics::Full(m) => m.rhs(t, y, dy),
-            BearingDynamics::Reduced(m) => m.rhs(t, y, dy),
-        }
+        self.evaluate::<false>(t, y, dy);
     }
 
     fn admissible(&self, y: &[f64]) -> bool {

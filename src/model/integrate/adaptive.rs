@@ -51,15 +51,13 @@ pub trait EmbeddedPair {
     /// Accept the last attempt: its last stage becomes the next first stage.
     fn accept(&mut self);
     /// Whether [`interpolate`](EmbeddedPair::interpolate) also yields y' (to one
-    /// order less than y); if so, y' at the current point is the first stage.
+    /// order less than y); y' at the current point is the first stage either way.
     const DENSE_DERIVATIVE: bool;
     /// Coefficients of the continuous extension over the step just attempted from `y`.
     fn prepare_dense(&mut self, y: &[f64], h: f64);
     /// The interpolated state at fraction `theta` in [0, 1] of that step of size `h`,
     /// and y' there when [`DENSE_DERIVATIVE`](EmbeddedPair::DENSE_DERIVATIVE).
     fn interpolate(&mut self, theta: f64, h: f64) -> (&[f64], Option<&[f64]>);
-    /// f at the current point (after [`accept`](EmbeddedPair::accept)).
-    fn current_derivative(&self) -> &[f64];
 }
 
 /// The vectors of a pair with `S` stages (the last one FSAL) and `D` coefficient
@@ -247,8 +245,8 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
         }
         let mut next = 0;
         while next < times.len() && times[next] <= *t {
-            let dy = P::DENSE_DERIVATIVE.then(|| self.pair.current_derivative());
-            on_sample(next, times[next], y, dy);
+            let f = &*self.pair.first_stage();
+            on_sample(next, times[next], y, P::DENSE_DERIVATIVE.then_some(f));
             next += 1;
         }
         if self.h <= 0.0 {
@@ -308,8 +306,9 @@ impl<P: EmbeddedPair> Integrator for Adaptive<P> {
             while next < times.len() && times[next] <= *t {
                 let theta = ((times[next] - t_old) / h).clamp(0.0, 1.0);
                 let (ys, dy) = if times[next] == *t {
-                    let dy = P::DENSE_DERIVATIVE.then(|| self.pair.current_derivative());
-                    (&*y, dy)
+                    // f at the step's end is the next first stage.
+                    let f = &*self.pair.first_stage();
+                    (&*y, P::DENSE_DERIVATIVE.then_some(f))
                 } else {
                     self.pair.interpolate(theta, h)
                 };

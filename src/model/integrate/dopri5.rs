@@ -185,8 +185,4 @@ impl EmbeddedPair for Dp54 {
         }
         (out, Some(out_dy))
     }
-
-    fn current_derivative(&self) -> &[f64] {
-        &self.0.k[0]
-    }
 }

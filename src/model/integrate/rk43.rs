@@ -102,8 +102,4 @@ impl EmbeddedPair for Rk43Pair {
         }
         (&self.0.out, None)
     }
-
-    fn current_derivative(&self) -> &[f64] {
-        &self.0.k[0]
-    }
 }
