@@ -166,23 +166,33 @@ fn our_writer_and_reader_agree_message_for_message() {
     ));
 }
 
-fn sim_bag(dir: &std::path::Path) {
-    let args = WriteArgs {
+/// `bearing bag write --sim` of SKF-6205 at 1797 r/min into `dir` (25.6 kHz unless
+/// `fs` says otherwise; 10 batches a second).
+fn sim_args(dir: &std::path::Path, duration_s: f64, defect_um: f64, fs: Option<f64>) -> WriteArgs {
+    let fs_hz = fs.unwrap_or(25_600.0);
+    WriteArgs {
         recording: None,
         sim: true,
         out: dir.to_path_buf(),
         bearing: "SKF-6205".into(),
         channel: None,
         rpm: Some(1797.0),
-        fs: None,
-        batch: 2560,
+        fs,
+        batch: (fs_hz / 10.0) as usize,
         frame_id: None,
         speed_rate_hz: 10.0,
         start_s: Some(1_700_000_000.0),
-        duration_s: 4.0,
-        defect_um: 5.0,
+        duration_s,
+        defect_um,
         load_n: 50.0,
+        seed: 1,
+    }
+}
+
+fn sim_bag(dir: &std::path::Path) {
+    let args = WriteArgs {
         seed: 3,
+        ..sim_args(dir, 4.0, 5.0, None)
     };
     let info = write(&args).unwrap();
     assert_eq!(info.topics.len(), 2);
@@ -250,6 +260,78 @@ fn replay_of_a_simulated_bag_names_inner_race_the_same_way_twice() {
         .iter()
         .all(|r| r.header.stamp.to_seconds() >= t0 + 0.99));
     assert!(reports.iter().all(|r| (r.shaft_rpm - 1797.0).abs() < 1e-9));
+}
+
+/// Replays the bag in `dir`: the counts and the last /diagnostics status of `de_accel`.
+fn replay_status(
+    dir: &std::path::Path,
+    settings: &MonitorSettings,
+) -> (
+    bearing_monitor::ros::replay::ReplayStats,
+    Option<DiagnosticStatus>,
+) {
+    let bag = Bag::open(dir).unwrap();
+    let mut last_status = None;
+    let stats = replay(
+        &bag,
+        settings,
+        &InputTopics::default(),
+        "bearing_monitor",
+        |_, out| {
+            if let ReplayOutput::Diagnostics(d) = out {
+                last_status = d.status.into_iter().find(|s| s.hardware_id == "de_accel");
+            }
+            Ok(())
+        },
+    )
+    .unwrap();
+    (stats, last_status)
+}
+
+/// Issue 15: a healthy 30 s bag replayed with the default settings gave 40 reports where
+/// 59 hops were due (the kurtogram's top band rounded past Nyquist and the analysis
+/// failed, silently, with /diagnostics still OK). Every hop is analysed now, and the
+/// status counts no failed hop.
+#[test]
+fn a_healthy_bag_gives_a_report_every_hop() {
+    let tmp = TempDir::new("healthy");
+    let dir = tmp.0.join("healthy");
+    let args = sim_args(&dir, 30.0, 0.0, None);
+    write(&args).unwrap();
+    let settings = MonitorSettings::default();
+    let (stats, last_status) = replay_status(&dir, &settings);
+    // hops due: the first at window_s, then every hop_s to the end (59 for 30 s)
+    let due = ((args.duration_s - settings.window_s) / settings.hop_s).floor() as u64 + 1;
+    assert_eq!(stats.reports, due, "{stats:?}");
+    let status = last_status.expect("a /diagnostics status of the channel");
+    assert_eq!(status.value("failed_hops"), Some("0"), "{status:?}");
+    assert_eq!(status.level, DiagnosticStatus::OK, "{status:?}");
+}
+
+/// A monitor that cannot analyse is not OK: a bag sampled too slowly for its speed
+/// (2.5 kHz at 1797 r/min) fails every hop, and /diagnostics says so at ERROR.
+#[test]
+fn failing_analyses_are_counted_named_and_levelled() {
+    let tmp = TempDir::new("slow");
+    let dir = tmp.0.join("slow");
+    let args = sim_args(&dir, 5.0, 0.0, Some(2500.0));
+    write(&args).unwrap();
+    let (stats, last_status) = replay_status(&dir, &MonitorSettings::default());
+    assert_eq!(stats.reports, 0, "{stats:?}");
+    let status = last_status.expect("a /diagnostics status of the channel");
+    assert_eq!(status.level, DiagnosticStatus::ERROR, "{status:?}");
+    let failed: u64 = status.value("failed_hops").unwrap().parse().unwrap();
+    assert!(failed >= 5, "{status:?}");
+    assert!(
+        status.message.contains("hop analyses failed"),
+        "{}",
+        status.message
+    );
+    assert!(
+        status.message.contains("sample rate 2500 Hz is too low"),
+        "{}",
+        status.message
+    );
 }
 
 fn mcap_bytes() -> Vec<u8> {

@@ -259,16 +259,18 @@ fn run_paths(
 }
 
 /// The fast kurtogram's most impulsive band among those at least `top_hz` wide (so that
-/// the envelope spectrum reaches every searched line), and the kurtogram itself.
+/// the envelope spectrum reaches every searched line) and starting above the searched
+/// lines and the shaft harmonics among them (at least 2 x `top_hz`), and the kurtogram.
 fn kurtogram_band(
     signal: &[f64],
     fs: f64,
     top_hz: f64,
 ) -> Result<((f64, f64), dsp::Kurtogram), DiagnosisError> {
     let k = dsp::kurtogram(signal, fs, None)?;
-    let band = k
-        .best_with_min_bandwidth(top_hz.min(0.25 * fs))
-        .map_or_else(|| broad_band(fs, top_hz), |c| c.band());
+    let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), 2.0 * top_hz) {
+        Some(cell) => k.band_of(&cell)?,
+        None => broad_band(fs, top_hz),
+    };
     Ok((band, k))
 }
 

@@ -260,7 +260,12 @@ mod tests {
     #[test]
     fn bad_band_is_an_error() {
         let x = tone(1000, 1000.0, 40.0, 1.0, 0.0);
-        assert!(envelope_spectrum(&x, 1000.0, (400.0, 600.0)).is_err());
+        assert!(envelope_spectrum(&x, 1000.0, (600.0, 700.0)).is_err());
+        // a band reaching past Nyquist is fitted into it (dsp::fit_band)
+        assert_eq!(
+            envelope_spectrum(&x, 1000.0, (400.0, 600.0)),
+            envelope_spectrum(&x, 1000.0, (400.0, 500.0))
+        );
         assert!(squared_envelope(&x, 1000.0, (300.0, 100.0)).is_err());
     }
 }

@@ -1,7 +1,7 @@
 //! Band-pass filtering by FFT masking: zero phase, exact for components inside the
 //! band, block-circular (the block is treated as one period: see [`BandMask`]).
 
-use super::{check_band, check_signal, fft, DspError};
+use super::{check_signal, fft, fit_band, DspError};
 
 /// A band-pass mask on the FFT bins of one block.
 ///
@@ -21,9 +21,10 @@ pub struct BandMask {
 }
 
 impl BandMask {
-    /// Mask for `band_hz` on blocks of `n` samples at `fs` (checks the band).
+    /// Mask for `band_hz` on blocks of `n` samples at `fs` (the band fitted into
+    /// [0, fs/2] by [`fit_band`]).
     pub fn new(band_hz: (f64, f64), fs: f64, n: usize) -> Result<Self, DspError> {
-        check_band(band_hz, fs)?;
+        let band_hz = fit_band(band_hz, fs)?;
         let df = fs / n.max(1) as f64;
         Ok(BandMask {
             low_hz: band_hz.0,
@@ -117,7 +118,11 @@ mod tests {
     fn bad_band_is_an_error() {
         let x = vec![0.0; 64];
         assert!(bandpass(&x, 1000.0, (300.0, 200.0)).is_err());
-        assert!(bandpass(&x, 1000.0, (100.0, 600.0)).is_err());
+        assert!(bandpass(&x, 1000.0, (600.0, 700.0)).is_err());
+        assert_eq!(
+            bandpass(&x, 1000.0, (100.0, 600.0)),
+            bandpass(&x, 1000.0, (100.0, 500.0))
+        );
         assert!(bandpass(&x, 1000.0, (f64::NAN, 200.0)).is_err());
     }
 }

@@ -5,7 +5,7 @@
 //! Input acceleration in m/s^2 (the caller converts g), velocity out in m/s.
 //! Statistics are taken about the block mean (a sensor offset is not vibration).
 
-use super::{check_band, check_signal, fft, DspError};
+use super::{check_signal, fft, fit_band, DspError};
 use serde::Serialize;
 use std::f64::consts::TAU;
 
@@ -34,7 +34,7 @@ pub struct OverallLevels {
 /// All overall levels of an acceleration block (m/s^2) sampled at `fs` Hz.
 pub fn overall_levels(accel_m_s2: &[f64], fs: f64) -> Result<OverallLevels, DspError> {
     check_signal(accel_m_s2, fs, 4)?;
-    let band = (ISO_VELOCITY_BAND_HZ.0, ISO_VELOCITY_BAND_HZ.1.min(fs / 2.0));
+    let band = fit_band(ISO_VELOCITY_BAND_HZ, fs)?;
     let rms = rms(accel_m_s2);
     let mean = accel_m_s2.iter().sum::<f64>() / accel_m_s2.len() as f64;
     let peak = accel_m_s2
@@ -86,7 +86,7 @@ pub fn plain_kurtosis(signal: &[f64]) -> f64 {
 /// a line between bins is kept as long as its leakage stays in the band).
 pub fn velocity_rms(accel_m_s2: &[f64], fs: f64, band_hz: (f64, f64)) -> Result<f64, DspError> {
     check_signal(accel_m_s2, fs, 4)?;
-    check_band(band_hz, fs)?;
+    let band_hz = fit_band(band_hz, fs)?;
     let n = accel_m_s2.len();
     let df = fs / n as f64;
     let bins = fft::rfft(accel_m_s2);
@@ -111,7 +111,7 @@ pub fn velocity_from_acceleration(
     band_hz: (f64, f64),
 ) -> Result<Vec<f64>, DspError> {
     check_signal(accel_m_s2, fs, 4)?;
-    check_band(band_hz, fs)?;
+    let band_hz = fit_band(band_hz, fs)?;
     let n = accel_m_s2.len();
     let df = fs / n as f64;
     let mut bins = fft::rfft(accel_m_s2);
@@ -187,7 +187,11 @@ mod tests {
         let x = tone(1000, 1000.0, 100.0, 1.0, 0.0);
         let lv = overall_levels(&x, 1000.0).unwrap();
         assert_eq!(lv.velocity_band_hz, (10.0, 500.0));
-        assert!(velocity_rms(&x, 1000.0, (10.0, 1000.0)).is_err());
+        assert_eq!(
+            velocity_rms(&x, 1000.0, (10.0, 1000.0)),
+            velocity_rms(&x, 1000.0, (10.0, 500.0))
+        );
+        assert!(velocity_rms(&x, 1000.0, (600.0, 1000.0)).is_err());
         assert!(overall_levels(&[0.0, f64::NAN, 0.0, 0.0], 1000.0).is_err());
     }
 }

@@ -83,6 +83,29 @@ pub fn check_band(band_hz: (f64, f64), fs: f64) -> Result<(), DspError> {
     }
 }
 
+/// Fits a computed frequency band to the sample rate: the one place every demodulation,
+/// filter and level band is clamped into [0, fs/2] (a band from a kurtogram cell or from
+/// multiples of a line frequency may round a few ulp past Nyquist, or reach past it at a
+/// low rate). Errors for a bad rate, a non-finite bound or nothing left after the clamp.
+/// User-given bands are checked strictly first ([`check_band`]).
+pub fn fit_band(band_hz: (f64, f64), fs: f64) -> Result<(f64, f64), DspError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(DspError::BadSampleRate(fs));
+    }
+    let (low_hz, high_hz) = band_hz;
+    let nyquist_hz = fs / 2.0;
+    let fitted = (low_hz.max(0.0), high_hz.min(nyquist_hz));
+    if low_hz.is_finite() && high_hz.is_finite() && fitted.1 > fitted.0 {
+        Ok(fitted)
+    } else {
+        Err(DspError::BadBand {
+            low_hz,
+            high_hz,
+            nyquist_hz,
+        })
+    }
+}
+
 /// Common input checks: a usable rate, enough samples, no NaN or infinity.
 pub fn check_signal(signal: &[f64], fs: f64, min_len: usize) -> Result<(), DspError> {
     if !(fs.is_finite() && fs > 0.0) {
@@ -102,4 +125,27 @@ pub fn check_signal(signal: &[f64], fs: f64, min_len: usize) -> Result<(), DspEr
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod band_tests {
+    use super::*;
+
+    #[test]
+    fn fit_band_clamps_into_zero_to_nyquist() {
+        // the kurtogram's top cell at 25.6 kHz rounds to 12800.000000000002 Hz
+        let top = 11.5 * (25_600.0 / 24.0) + 0.5 * (25_600.0 / 24.0);
+        assert!(top > 12_800.0);
+        assert!(check_band((11_733.3, top), 25_600.0).is_err());
+        assert_eq!(
+            fit_band((11_733.3, top), 25_600.0),
+            Ok((11_733.3, 12_800.0))
+        );
+        assert_eq!(fit_band((-5.0, 100.0), 1000.0), Ok((0.0, 100.0)));
+        assert_eq!(fit_band((10.0, 1000.0), 1000.0), Ok((10.0, 500.0)));
+        assert!(fit_band((600.0, 700.0), 1000.0).is_err());
+        assert!(fit_band((f64::NAN, 100.0), 1000.0).is_err());
+        assert!(fit_band((0.0, f64::INFINITY), 1000.0).is_err());
+        assert!(fit_band((0.0, 100.0), 0.0).is_err());
+    }
 }

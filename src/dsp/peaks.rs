@@ -5,7 +5,7 @@
 //! the samples and maximises the Hann-windowed DTFT, which reads a line's frequency
 //! to a small fraction of a bin and its amplitude without scalloping loss.
 
-use super::{check_signal, DspError, Spectrum};
+use super::{check_signal, fit_band, DspError, Spectrum};
 use serde::Serialize;
 
 /// A spectral line: frequency [Hz] and amplitude (signal units, peak).
@@ -60,19 +60,7 @@ pub fn tone_amplitude(signal: &[f64], fs: f64, hz: f64) -> f64 {
 /// within one bin either side. Resolution: far below a bin for an isolated line.
 pub fn refine_peak(signal: &[f64], fs: f64, low_hz: f64, high_hz: f64) -> Result<Peak, DspError> {
     check_signal(signal, fs, 16)?;
-    let nyquist = fs / 2.0;
-    if !(low_hz.is_finite()
-        && high_hz.is_finite()
-        && low_hz >= 0.0
-        && high_hz > low_hz
-        && high_hz <= nyquist)
-    {
-        return Err(DspError::BadBand {
-            low_hz,
-            high_hz,
-            nyquist_hz: nyquist,
-        });
-    }
+    let (low_hz, high_hz) = fit_band((low_hz, high_hz), fs)?;
     let df = fs / signal.len() as f64;
     // Coarse scan at half-bin spacing: never misses a line between two bins.
     let mut best = Peak {
@@ -201,6 +189,6 @@ mod tests {
     fn bad_band_is_an_error() {
         let x = tone(256, 1000.0, 100.0, 1.0);
         assert!(refine_peak(&x, 1000.0, 200.0, 100.0).is_err());
-        assert!(refine_peak(&x, 1000.0, 100.0, 900.0).is_err());
+        assert!(refine_peak(&x, 1000.0, 600.0, 900.0).is_err());
     }
 }

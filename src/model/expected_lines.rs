@@ -70,7 +70,7 @@ pub fn expected_lines(
         // SKF-6205, 3 x BPFO is 0.7 % below 2 x BPFI).
         let bin = fs / signal.len().max(1) as f64;
         let half = (0.002 * hz).max(bin).min(0.25 * shaft_hz);
-        let p = refine_peak(signal, fs, (hz - half).max(0.0), hz + half)?;
+        let p = refine_peak(signal, fs, hz - half, hz + half)?;
         out.push(ExpectedLine {
             name,
             hz,

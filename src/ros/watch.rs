@@ -28,6 +28,18 @@ pub fn level_name(level: u8) -> &'static str {
     }
 }
 
+/// The analysis-failure part of a /diagnostics status (`failed_hops=N last_error="..."`),
+/// empty when no hop failed.
+pub fn failure_note(st: &DiagnosticStatus) -> String {
+    match st.value("failed_hops") {
+        Some(n) if n != "0" => format!(
+            " failed_hops={n} last_error=\"{}\"",
+            st.value("last_error").unwrap_or("-")
+        ),
+        _ => String::new(),
+    }
+}
+
 #[derive(Default)]
 struct Summary {
     reports: u64,
@@ -35,6 +47,7 @@ struct Summary {
     levels: BTreeMap<&'static str, u64>,
     first_fault_s: BTreeMap<String, f64>,
     last: Option<String>,
+    failures: Option<String>,
 }
 
 /// Watches for `duration_s` seconds, then prints the summary.
@@ -89,11 +102,16 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                     let t = started.elapsed().as_secs_f64();
                     for st in m.status.iter().filter(|s| s.name.contains("bearing_monitor") || s.value("expected_bpfi_hz").is_some()) {
                         println!(
-                            "[{t:6.1}s] diagnostics \"{}\" hw={} level={} fault={} shaft_rpm={} expected_bpfi_hz={} stamp={:.3} msg=\"{}\"",
+                            "[{t:6.1}s] diagnostics \"{}\" hw={} level={} fault={} shaft_rpm={} expected_bpfi_hz={} stamp={:.3}{} msg=\"{}\"",
                             st.name, st.hardware_id, level_name(st.level),
                             st.value("fault").unwrap_or("-"), st.value("shaft_rpm").unwrap_or("-"),
-                            st.value("expected_bpfi_hz").unwrap_or("-"), m.header.stamp.to_seconds(), st.message
+                            st.value("expected_bpfi_hz").unwrap_or("-"), m.header.stamp.to_seconds(),
+                            failure_note(st), st.message
                         );
+                        let note = failure_note(st);
+                        if !note.is_empty() {
+                            summary.borrow_mut().failures = Some(format!("{} ({}):{note}", st.name, st.hardware_id));
+                        }
                         if let Some(p99) = st.value("hop_latency_p99_ms") {
                             println!("[{t:6.1}s] latency hop_latency_p99_ms={p99} hops={}", st.value("hops").unwrap_or("-"));
                         }
@@ -123,5 +141,27 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         println!("summary: diagnostics {l}: {n}");
     }
     println!("summary: last {}", s.last.as_deref().unwrap_or("none"));
+    if let Some(f) = &s.failures {
+        println!("summary: failed analyses: {f}");
+    }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_hops_are_shown() {
+        let ok = DiagnosticStatus::new(DiagnosticStatus::OK, "m: de", "ok", "de")
+            .with_value("failed_hops", 0);
+        assert_eq!(failure_note(&ok), "");
+        let failing = DiagnosticStatus::new(DiagnosticStatus::WARN, "m: de", "x", "de")
+            .with_value("failed_hops", 19)
+            .with_value("last_error", "band empty");
+        assert_eq!(
+            failure_note(&failing),
+            " failed_hops=19 last_error=\"band empty\""
+        );
+    }
 }

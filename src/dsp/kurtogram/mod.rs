@@ -19,7 +19,7 @@
 
 mod filter_bank;
 
-use super::{check_band, check_signal, DspError};
+use super::{check_band, check_signal, fit_band, DspError};
 use filter_bank::{FilterBank, Polyphase};
 use serde::Serialize;
 
@@ -69,9 +69,15 @@ pub struct Kurtogram {
 }
 
 impl Kurtogram {
-    /// The most impulsive band (low, high) [Hz].
+    /// The most impulsive band (low, high) [Hz], fitted into [0, fs/2].
     pub fn band(&self) -> (f64, f64) {
-        self.best.band()
+        self.band_of(&self.best).unwrap_or((0.0, self.fs / 2.0))
+    }
+
+    /// The band of `cell` fitted into [0, fs/2] (the top cell's edge is a sum that can
+    /// round past Nyquist).
+    pub fn band_of(&self, cell: &KurtogramCell) -> Result<(f64, f64), DspError> {
+        fit_band(cell.band(), self.fs)
     }
 
     /// The cell in `row` (index into `levels`) and `band_index`.
@@ -97,11 +103,17 @@ impl Kurtogram {
     }
 
     /// The most impulsive cell among those at least `min_bandwidth_hz` wide (so that the
-    /// envelope spectrum reaches the fault harmonics of interest). `None` if no cell is
-    /// that wide (min_bandwidth_hz > fs/2).
-    pub fn best_with_min_bandwidth(&self, min_bandwidth_hz: f64) -> Option<KurtogramCell> {
+    /// envelope spectrum reaches the fault harmonics of interest) whose low edge is at
+    /// least `min_low_hz` (so that the band holds no shaft harmonics and no searched
+    /// line itself). `None` if no cell qualifies.
+    pub fn best_with_min_bandwidth(
+        &self,
+        min_bandwidth_hz: f64,
+        min_low_hz: f64,
+    ) -> Option<KurtogramCell> {
+        let tol = 1.0 - 1e-12;
         self.cells()
-            .filter(|c| c.bandwidth_hz >= min_bandwidth_hz * (1.0 - 1e-12))
+            .filter(|c| c.bandwidth_hz >= min_bandwidth_hz * tol && c.band().0 >= min_low_hz * tol)
             .fold(None, |best: Option<KurtogramCell>, c| match best {
                 Some(b) if b.kurtosis >= c.kurtosis => Some(b),
                 _ => Some(c),
@@ -161,13 +173,14 @@ impl BandSelection {
                 min_bandwidth_hz,
             } => {
                 let k = kurtogram(signal, fs, max_level)?;
-                k.best_with_min_bandwidth(min_bandwidth_hz)
-                    .map(|c| c.band())
-                    .ok_or(DspError::BadBand {
-                        low_hz: 0.0,
-                        high_hz: min_bandwidth_hz,
-                        nyquist_hz: fs / 2.0,
-                    })
+                let cell =
+                    k.best_with_min_bandwidth(min_bandwidth_hz, 0.0)
+                        .ok_or(DspError::BadBand {
+                            low_hz: 0.0,
+                            high_hz: min_bandwidth_hz,
+                            nyquist_hz: fs / 2.0,
+                        })?;
+                k.band_of(&cell)
             }
         }
     }
@@ -265,7 +278,7 @@ pub fn kurtogram(signal: &[f64], fs: f64, max_level: Option<usize>) -> Result<Ku
             kurtosis: f64::NEG_INFINITY,
         },
     };
-    if let Some(best) = result.best_with_min_bandwidth(0.0) {
+    if let Some(best) = result.best_with_min_bandwidth(0.0, 0.0) {
         result.best = best;
     }
     Ok(result)

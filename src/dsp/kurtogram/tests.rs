@@ -108,10 +108,18 @@ fn finds_a_7_3_khz_resonance_at_25_6_khz() {
     let low_band = k.cell(1, 0).unwrap(); // level 1, 0..6.4 kHz
     assert!(low_band.kurtosis.abs() < 0.5, "{low_band:?}");
     // a minimum width is honoured
-    let wide = k.best_with_min_bandwidth(2000.0).unwrap();
+    let wide = k.best_with_min_bandwidth(2000.0, 0.0).unwrap();
     assert!(wide.bandwidth_hz >= 2000.0);
     let (lo, hi) = wide.band();
     assert!(lo <= 7300.0 && 7300.0 <= hi, "wide band {lo}..{hi}");
+    // a band low edge above 8 kHz excludes the resonance's cells
+    let high = k.best_with_min_bandwidth(1000.0, 8000.0).unwrap();
+    assert!(high.band().0 >= 8000.0 && high.kurtosis < 1.0, "{high:?}");
+    // every band, the top cell's too, ends at or below Nyquist
+    for c in k.cells() {
+        let (lo, hi) = k.band_of(&c).unwrap();
+        assert!(0.0 <= lo && lo < hi && hi <= 12_800.0, "{c:?}");
+    }
 }
 
 #[test]

@@ -9,6 +9,7 @@ use crate::dsp::{amplitude_spectrum, Spectrum, Window};
 use crate::monitor::{
     continuity_problem, InputProblem, InputQuality, ProblemLevel, RollingWindow, WindowConfig,
 };
+use crate::ros::diagnostics::AnalysisFailures;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use crate::ros::messages::std_msgs::Header;
@@ -75,8 +76,8 @@ pub struct Channel {
     pub last: Option<LastResult>,
     /// Hops analysed / failed / batches rejected.
     pub hops: u64,
-    /// Hops whose diagnosis failed.
-    pub failures: u64,
+    /// Hops whose diagnosis failed (counted, named and levelled in /diagnostics).
+    pub failures: AnalysisFailures,
     /// Last diagnosis error.
     pub last_error: Option<String>,
     /// Hop latencies (arrival of the last sample -> report built) [ms], newest last.
@@ -101,7 +102,7 @@ impl Channel {
             }),
             last: None,
             hops: 0,
-            failures: 0,
+            failures: AnalysisFailures::default(),
             last_error: None,
             latencies_ms: Vec::new(),
             quality: InputQuality::default(),
@@ -165,11 +166,12 @@ impl Channel {
         let d = match result {
             Ok(d) => d,
             Err(e) => {
-                self.failures += 1;
+                self.failures.record(now_s, e.to_string());
                 self.last_error = Some(e.to_string());
                 return None;
             }
         };
+        self.failures.succeeded();
         self.hops += 1;
         let header = Header::new(Time::from_nanos((end_s * 1e9) as i64), &self.frame_id);
         let severity = self.report(&d, header.clone(), bearing, rpm, expectation.is_some());
@@ -290,6 +292,12 @@ impl Channel {
             }
             None => (level, message),
         };
+        let (level, message) = match self.failures.status(now_s, PROBLEM_HOLD_S) {
+            Some((floor, failed)) if level != DiagnosticStatus::STALE => {
+                (level.max(floor), format!("{failed} | {message}"))
+            }
+            _ => (level, message),
+        };
         let r = self.last.as_ref();
         let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
             .with_value("fault", r.map_or("none", |r| r.fault))
@@ -305,7 +313,7 @@ impl Channel {
             )
             .with_value("model_prediction", r.is_some_and(|r| r.model_used))
             .with_value("hops", self.hops)
-            .with_value("failed_hops", self.failures);
+            .with_value("failed_hops", self.failures.total);
         if let Some((p50, p99, max)) = self.latency_figures() {
             s = s
                 .with_value("hop_latency_p50_ms", format!("{p50:.2}"))
