@@ -1,8 +1,9 @@
-# The diagnosis of one bearing for one analysis window: which fault family the
-# spectrum shows, how sure the monitor is, and how severe the fault is.
+# The diagnosis of one bearing at one hop: which fault family the evidence accumulated
+# over the recent hops shows (latched with hysteresis: raised after alarm_raise_hops,
+# cleared after alarm_clear_hops), how sure the monitor is, and how severe it is.
 #
-# header.stamp is the time of the end of the analysed window; header.frame_id is the
-# vibration channel the diagnosis was computed from.
+# header.stamp is the time of the end of the latest analysed window; header.frame_id is
+# the vibration channel the diagnosis was computed from.
 std_msgs/Header header
 
 # Level constants for `level` (the same meaning as diagnostic_msgs/DiagnosticStatus).
@@ -25,15 +26,20 @@ float64 bpfo_hz
 float64 bsf_hz
 float64 ftf_hz
 
-# The spectral lines the model expects for the diagnosed fault; the four arrays have
-# the same length and index k describes one line.
+# The spectral lines the defect model expects, in every report whatever the verdict:
+# 1..3 x BPFI and their +-1, +-2 x f_r sidebands at shaft_rpm. The four arrays have the
+# same length and index k describes one line.
 # Line name, e.g. "BPFI", "2xBPFI", "BPFI-1xFR" (a sideband).
 string[] expected_line_names
 # Line frequency [Hz].
 float64[] expected_line_hz
-# Amplitude the model predicts at that line in the envelope spectrum [m/s^2].
+# Amplitude the model predicts at that line in the acceleration spectrum [m/s^2], at the
+# current speed and load, for equivalent_defect_um when one is estimated, else for the
+# monitor's reference defect (parameter warn_defect_um); NaN until the model's
+# prediction for this speed and load is ready.
 float64[] expected_line_amplitude
-# Amplitude measured at that line in the envelope spectrum [m/s^2].
+# Amplitude measured at that line in the acceleration spectrum of the window [m/s^2]
+# (at the inner race's fitted slip).
 float64[] measured_line_amplitude
 
 # Fault family: "none", "inner_race", "outer_race", "ball" or "cage".

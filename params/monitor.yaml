@@ -27,3 +27,9 @@
     publish_spectrum: true          # publish `spectrum` (raw and envelope)
     max_batch_samples: 65536        # larger VibrationBatch messages are dropped (and named in /diagnostics), 16..1048576
     max_channels: 64                # most vibration channels (frame ids); batches of further frames are dropped, 1..1024
+    evidence_time_s: 30.0           # forgetting time of the evidence accumulated over hops (envelope spectra in shaft orders) [s], 0..3600; 0 = each window alone
+    evidence_speed_jump: 0.03       # relative speed change between hops that restarts the evidence, 0 < x <= 0.1
+    evidence_load_jump: 0.2         # relative load_n change that restarts the evidence, 0 < x <= 10
+    alarm_raise_hops: 3             # consecutive hops before a fault (or a higher level) is raised, 1..1000
+    alarm_clear_hops: 6             # consecutive hops before a fault is cleared (or a level lowered), 1..1000
+    warn_defect_um: 5.0             # defect size [um] of the model's expected lines when no equivalent defect is estimated, 0 < x <= 1e4

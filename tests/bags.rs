@@ -4,7 +4,6 @@
 
 mod common;
 
-use std::path::PathBuf;
 
 use bearing_monitor::cli::bag::{write, WriteArgs};
 use bearing_monitor::ros::bag::{cdr, Bag, BagError, BagWriter, OfferedQos};
@@ -17,27 +16,7 @@ use bearing_monitor::ros::replay::{replay, InputTopics, ReplayOutput};
 use bearing_monitor::ros::reports::fault_severity_json;
 use proptest::prelude::*;
 
-/// A fresh folder under the system temp dir (removed when dropped).
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_nanos())
-            .unwrap_or(0);
-        let dir =
-            std::env::temp_dir().join(format!("bearing-{tag}-{}-{nanos}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use common::TempDir;
 
 fn batch(k: u32) -> VibrationBatch {
     VibrationBatch {
@@ -186,6 +165,7 @@ fn sim_args(dir: &std::path::Path, duration_s: f64, defect_um: f64, fs: Option<f
         defect_um,
         load_n: 50.0,
         seed: 1,
+        repeat: 1,
     }
 }
 
@@ -390,6 +370,7 @@ fn cwru_105_bag_keeps_the_samples_and_replays_as_inner_race() {
         defect_um: 0.0,
         load_n: 50.0,
         seed: 1,
+        repeat: 1,
     };
     write(&args).unwrap();
     let rec = bearing_monitor::io::read_recording(&path).unwrap();

@@ -214,6 +214,7 @@ fn graph_replay_with_clock_runs_the_monitor_on_bag_time() {
         defect_um: 5.0,
         load_n: 50.0,
         seed: 5,
+        repeat: 1,
     };
     bearing_monitor::cli::bag::write(&args).expect("simulated bag");
     let _monitor = spawn(

@@ -77,6 +77,10 @@ pub struct WriteArgs {
     /// Noise seed (--sim).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Write the signal this many times back to back (stamps go on: a plant signal that
+    /// continues), 1..=1000.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
 }
 
 #[derive(Args, Debug)]
@@ -194,10 +198,14 @@ fn sim_source(args: &WriteArgs) -> Result<Source> {
 
 /// Writes the bag `args` describe; returns what it holds.
 pub fn write(args: &WriteArgs) -> Result<BagInfo> {
-    let source = match &args.recording {
+    let mut source = match &args.recording {
         Some(path) => recording_source(path, args)?,
         None => sim_source(args)?,
     };
+    if !(1..=1000).contains(&args.repeat) {
+        bail!("--repeat must be 1..=1000, got {}", args.repeat);
+    }
+    source.samples = source.samples.repeat(args.repeat);
     if !(source.fs.is_finite() && source.fs > 0.0) {
         bail!(
             "sample rate must be a finite rate > 0 Hz, got {}",

@@ -8,6 +8,7 @@ use clap::Args;
 
 use crate::ros::args::{parse_ros_args, RosArgs};
 use crate::ros::bag::Bag;
+use crate::ros::messages::FaultSeverity;
 use crate::ros::monitor_node::params::{declared, validate, MonitorSettings};
 use crate::ros::node::NodeSetup;
 use crate::ros::replay::{replay, InputTopics, OutputRecorder, ReplayOutput};
@@ -56,6 +57,52 @@ pub fn settings_of(params_file: Option<&PathBuf>, params: &[String]) -> Result<M
     Ok(setup.start_settings())
 }
 
+/// What the replay's reports said, per verdict (`FaultSeverity.fault`, the latched alarm).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VerdictSummary {
+    /// (verdict, hops, first hop index from 1, its stamp [s]) in order of appearance.
+    pub verdicts: Vec<(String, u64, u64, f64)>,
+    /// Reports seen.
+    pub hops: u64,
+    /// The last report's verdict.
+    pub last: Option<String>,
+}
+
+impl VerdictSummary {
+    /// Counts one report.
+    pub fn add(&mut self, m: &FaultSeverity) {
+        self.hops += 1;
+        match self.verdicts.iter_mut().find(|v| v.0 == m.fault) {
+            Some(v) => v.1 += 1,
+            None => {
+                self.verdicts
+                    .push((m.fault.clone(), 1, self.hops, m.header.stamp.to_seconds()))
+            }
+        }
+        self.last = Some(m.fault.clone());
+    }
+
+    /// One line: `summary: 40 hops; inner_race 35 hops (first: hop 6, t=...s); none 5 hops
+    /// (first: hop 1, ...); final: inner_race`.
+    pub fn line(&self) -> String {
+        let parts: Vec<String> = self
+            .verdicts
+            .iter()
+            .map(|(v, n, first, t)| format!("{v} {n} hops (first: hop {first}, t={t:.3}s)"))
+            .collect();
+        format!(
+            "summary: {} hops; {}; final: {}",
+            self.hops,
+            if parts.is_empty() {
+                "no reports".to_string()
+            } else {
+                parts.join("; ")
+            },
+            self.last.as_deref().unwrap_or("none (no report)")
+        )
+    }
+}
+
 /// Runs `bearing replay`.
 pub fn run(args: &ReplayArgs) -> Result<()> {
     let settings = settings_of(args.params_file.as_ref(), &args.params)?;
@@ -69,8 +116,10 @@ pub fn run(args: &ReplayArgs) -> Result<()> {
         Some(dir) => Some(OutputRecorder::create(dir)?),
         None => None,
     };
+    let mut summary = VerdictSummary::default();
     let stats = replay(&bag, &settings, &topics, "bearing_monitor", |t, out| {
         if let ReplayOutput::Severity(m) = &out {
+            summary.add(m);
             if args.json {
                 println!("{}", fault_severity_json(m));
             } else {
@@ -108,5 +157,33 @@ pub fn run(args: &ReplayArgs) -> Result<()> {
         "replayed {} inputs ({} undecodable): {} reports, {} diagnostics",
         stats.inputs, stats.undecodable, stats.reports, stats.diagnostics
     );
+    eprintln!("{}", summary.line());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ros::messages::builtin_interfaces::Time;
+    use crate::ros::messages::std_msgs::Header;
+
+    #[test]
+    fn the_summary_counts_verdicts_and_names_their_first_hop() {
+        let mut s = VerdictSummary::default();
+        for (k, fault) in ["none", "none", "inner_race", "inner_race", "inner_race"]
+            .iter()
+            .enumerate()
+        {
+            let m = FaultSeverity {
+                header: Header::new(Time::from_nanos(k as i64 * 500_000_000), "DE"),
+                fault: fault.to_string(),
+                ..FaultSeverity::default()
+            };
+            s.add(&m);
+        }
+        assert_eq!(
+            s.line(),
+            "summary: 5 hops; none 2 hops (first: hop 1, t=0.000s); inner_race 3 hops (first: hop 3, t=1.000s); final: inner_race"
+        );
+    }
 }

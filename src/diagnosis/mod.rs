@@ -1,7 +1,10 @@
 //! Bearing fault diagnosis: fault-family search on envelope spectra, classification with
 //! a confidence, overall levels (ISO 10816-3) and severity.
 //!
-//! One entry point, [`analyze`], used by `bearing diagnose` and by the monitor node.
+//! One entry point, [`analyze`] (one block), used by `bearing diagnose`; the monitor
+//! splits it into [`block_spectra`] per hop and [`decide`] on the spectra accumulated
+//! over hops ([`evidence::Evidence`]): the same decision, with the statistics of an
+//! average (floor and thresholds of Gamma(n, 1/n) instead of exponential cells).
 //!
 //! # The chain
 //! 1. Overall levels of the acceleration (m/s^2): RMS, velocity RMS 10-1000 Hz, crest
@@ -36,16 +39,19 @@
 
 pub mod config;
 pub mod decision;
+pub mod evidence;
 pub mod families;
 pub mod levels;
 pub mod lookalikes;
 pub mod search;
 pub mod severity;
 
+mod block;
 mod chain;
 mod report;
 
-pub use chain::analyze;
+pub use block::{block_spectra, BlockSpectra, PathSpectrum};
+pub use chain::{analyze, decide};
 pub use config::{AnalysisConfig, BandChoice, MachineGroup, Support, Unit};
 pub use decision::Fault;
 pub use families::FaultFamily;

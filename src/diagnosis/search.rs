@@ -1,12 +1,14 @@
 //! One-family search over a common slip factor, and the detection thresholds.
 
+use super::evidence::gamma::averaged_threshold;
 use super::families::{family_lines, FaultFamily, LineKind, LineSpec};
 use super::AnalysisConfig;
 use crate::bearing::FaultOrders;
 use crate::dsp::NormalizedSpectrum;
 use serde::Serialize;
 
-/// Detection thresholds on the power-to-floor ratio z (exponential tail exp(-z)).
+/// Detection thresholds on the power-to-floor ratio z (exponential tail exp(-z) for one
+/// spectrum, the Gamma(n, 1/n) tail for an average of n spectra).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Thresholds {
     /// A single line this strong is a false alarm with probability `false_alarm` over
@@ -18,6 +20,8 @@ pub struct Thresholds {
     /// Cells searched (bins) and slip steps, for the report.
     pub cells: f64,
     pub slip_steps: usize,
+    /// Effective number of averaged spectra the thresholds are for (1: one block).
+    pub averages: f64,
 }
 
 impl Thresholds {
@@ -79,12 +83,14 @@ pub fn slip_step(step_hz: f64, top_hz: f64) -> f64 {
     (0.5 * step_hz / top_hz.max(step_hz)).max(1e-6)
 }
 
-/// The thresholds for a search of `families` at `shaft_hz` on a spectrum with `step_hz`.
+/// The thresholds for a search of `families` at `shaft_hz` on a spectrum with `step_hz`
+/// that averages `averages` independent spectra (1 for one block).
 pub fn thresholds(
     orders: &FaultOrders,
     families: &[FaultFamily],
     shaft_hz: f64,
     step_hz: f64,
+    averages: f64,
     config: &AnalysisConfig,
 ) -> Thresholds {
     let span = (config.slip_max - config.slip_min).max(0.0);
@@ -104,11 +110,26 @@ pub fn thresholds(
         pair_cells += steps as f64 * n * (n - 1.0) / 2.0;
     }
     let alpha = config.false_alarm.clamp(1e-300, 0.5);
+    // per-cell tail probabilities: alpha over all cells; a pair of window maxima
+    let single_p = alpha / cells.max(1.0);
+    let pair_p = (alpha / pair_cells.max(1.0)).sqrt() / m;
+    let (single, pair) = if averages > 1.0 {
+        (
+            averaged_threshold(averages, single_p),
+            averaged_threshold(averages, pair_p),
+        )
+    } else {
+        (
+            (cells.max(1.0) / alpha).ln(),
+            m.ln() + 0.5 * (pair_cells.max(1.0) / alpha).ln(),
+        )
+    };
     Thresholds {
-        single: (cells.max(1.0) / alpha).ln(),
-        pair: m.ln() + 0.5 * (pair_cells.max(1.0) / alpha).ln(),
+        single,
+        pair,
         cells,
         slip_steps,
+        averages: averages.max(1.0),
     }
 }
 

@@ -38,6 +38,28 @@ impl NormalizedSpectrum {
         exclude_bins: usize,
         masked: Vec<bool>,
     ) -> NormalizedSpectrum {
+        let median = std::f64::consts::LN_2;
+        Self::with_floor_median(
+            spectrum,
+            max_hz,
+            floor_halfwidth_hz,
+            exclude_bins,
+            masked,
+            median,
+        )
+    }
+
+    /// As [`NormalizedSpectrum::new`] for a floor whose cells have the median
+    /// `floor_median` x their mean: ln 2 for one spectrum (exponential cells), closer to 1
+    /// for an average of several spectra.
+    pub fn with_floor_median(
+        spectrum: &Spectrum,
+        max_hz: f64,
+        floor_halfwidth_hz: f64,
+        exclude_bins: usize,
+        masked: Vec<bool>,
+        floor_median: f64,
+    ) -> NormalizedSpectrum {
         let n = spectrum.values.len();
         let step = spectrum.step_hz;
         let power: Vec<f64> = spectrum.values.iter().map(|a| a * a).collect();
@@ -62,7 +84,7 @@ impl NormalizedSpectrum {
             }
             let mid = window.len() / 2;
             let (_, median, _) = window.select_nth_unstable_by(mid, f64::total_cmp);
-            let mean = *median / std::f64::consts::LN_2;
+            let mean = *median / floor_median;
             if mean > 0.0 && mean.is_finite() {
                 floor_amplitude[i] = mean.sqrt();
                 if !is_masked(i) {

@@ -142,7 +142,8 @@ pub fn continuity_problem(
     rate_hz: f64,
 ) -> Option<InputProblem> {
     match result {
-        Ok(Continuity::Continuous | Continuity::Started) => None,
+        // a bridged hole: the dropped batch was counted where it was dropped
+        Ok(Continuity::Continuous | Continuity::Started | Continuity::Bridged(_)) => None,
         Ok(Continuity::Gap(gap_s)) => Some(InputProblem::Gap { gap_s: *gap_s }),
         Ok(Continuity::RateChanged(from_hz)) => Some(InputProblem::RateChanged {
             from_hz: *from_hz,

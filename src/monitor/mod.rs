@@ -1,11 +1,13 @@
 //! The monitor's pure core: per-channel windows and input checks. The ROS node
 //! (src/ros) feeds it messages; it decides what gets analysed. No I/O, no async.
 
+pub mod alarm;
 pub mod checks;
 pub mod inputs;
 pub mod problems;
 pub mod window;
 
+pub use alarm::{Hysteresis, Latch};
 pub use checks::{
     check_assembled_batch, check_vibration_batch, continuity_problem, AcceptedSpeed, BatchLimits,
     CheckedBatch, SpeedFilter, SpeedLimits,

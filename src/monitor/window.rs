@@ -4,6 +4,11 @@
 //! batch continues the previous one (same rate, stamp where the last batch ended),
 //! keeps the newest `window` seconds and says when a hop's worth of new samples is in.
 //! Memory is bounded by the window length whatever arrives.
+//!
+//! A batch the input checks dropped (NaN, bad rate, ...) leaves a hole where it was:
+//! after [`RollingWindow::dropped_batch`] the next batch bridges a hole of up to half a
+//! window (the samples on both sides are joined) instead of restarting, so that spoiled
+//! batches now and then never keep the window from filling.
 
 use std::collections::VecDeque;
 use thiserror::Error;
@@ -58,6 +63,8 @@ pub enum Continuity {
     Gap(f64),
     /// The sample rate changed from this value: the window restarted.
     RateChanged(f64),
+    /// A hole of this many seconds where dropped batches were: joined, not restarted.
+    Bridged(f64),
 }
 
 /// Rolling window of one channel.
@@ -71,6 +78,8 @@ pub struct RollingWindow {
     /// Stamp of the newest batch's first sample [s].
     last_start_s: Option<f64>,
     since_hop: usize,
+    /// A batch was dropped since the last one appended: its hole may be bridged.
+    dropped: bool,
 }
 
 impl RollingWindow {
@@ -82,7 +91,14 @@ impl RollingWindow {
             next_stamp_s: None,
             last_start_s: None,
             since_hop: 0,
+            dropped: false,
         }
+    }
+
+    /// The input checks dropped a batch of this stream: the hole it leaves is bridged by
+    /// the next batch (up to half a window), not taken as a gap.
+    pub fn dropped_batch(&mut self) {
+        self.dropped = true;
     }
 
     /// Sample rate of the current stream [Hz] (0 before the first batch).
@@ -136,10 +152,18 @@ impl RollingWindow {
                     expected_s: expected,
                 });
             }
-            Some(expected) if stamp_s > expected + tol => Continuity::Gap(stamp_s - expected),
+            Some(expected) if stamp_s > expected + tol => {
+                let hole = stamp_s - expected;
+                if self.dropped && hole <= 0.5 * self.config.window_s {
+                    Continuity::Bridged(hole)
+                } else {
+                    Continuity::Gap(hole)
+                }
+            }
             _ => Continuity::Continuous,
         };
-        if continuity != Continuity::Continuous {
+        self.dropped = false;
+        if !matches!(continuity, Continuity::Continuous | Continuity::Bridged(_)) {
             self.reset();
         }
         self.rate_hz = rate_hz;
@@ -227,6 +251,36 @@ mod tests {
         );
         assert_eq!(w.push(0.65, 2000.0, &[]), Err(BatchRejected::Empty));
         assert!(w.push(0.65, f64::NAN, &[1.0]).is_err());
+    }
+
+    #[test]
+    fn the_hole_of_a_dropped_batch_is_bridged_once() {
+        let mut w = RollingWindow::new(cfg());
+        for i in 0..8 {
+            w.push(i as f64 * 0.1, 1000.0, &[1.0; 100]).unwrap();
+        }
+        // batch 8 dropped by the checks: 9 joins the window
+        w.dropped_batch();
+        match w.push(0.9, 1000.0, &[1.0; 100]) {
+            Ok(Continuity::Bridged(h)) => assert!((h - 0.1).abs() < 1e-9),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(w.samples.len(), 900);
+        assert!(w.push(1.0, 1000.0, &[1.0; 100]).is_ok());
+        assert!(
+            w.take_if_due().is_some(),
+            "the window filled across the hole"
+        );
+        // a hole with no dropped batch, or longer than half a window, is a gap
+        assert!(matches!(
+            w.push(1.2, 1000.0, &[1.0; 100]),
+            Ok(Continuity::Gap(_))
+        ));
+        w.dropped_batch();
+        assert!(matches!(
+            w.push(2.0, 1000.0, &[1.0; 100]),
+            Ok(Continuity::Gap(_))
+        ));
     }
 
     #[test]

@@ -18,6 +18,7 @@ Prints one line per check and 'N passed, N failed'; exit 1 when any failed.
 
 import argparse
 import json
+import math
 import sys
 import time
 
@@ -76,7 +77,9 @@ def severity_differences(msg, js):
         if a != b:
             diff.append((f, a, b))
     for f in ARRAY_FIELDS:
-        a, b = list(getattr(msg, f)), js[f]
+        # NaN (a line the model has not predicted yet) is `null` in JSON
+        a = [None if isinstance(x, float) and math.isnan(x) else x for x in getattr(msg, f)]
+        b = js[f]
         if a != b:
             diff.append((f, a, b))
     return diff

@@ -1,13 +1,24 @@
-//! One vibration channel of the monitor: its rolling window, the diagnosis on each hop,
-//! and the messages built from it (FaultSeverity, DiagnosticSpectrum, DiagnosticStatus).
+//! One vibration channel of the monitor: its rolling window, the evidence accumulated
+//! over hops, the alarm with hysteresis, and the messages built from it (FaultSeverity,
+//! DiagnosticSpectrum, DiagnosticStatus).
+//!
+//! Each hop: the block's per-path envelope spectra feed the channel's [`Evidence`]
+//! (orders of the shaft speed, forgetting time `evidence_time_s`; a speed or load jump
+//! restarts it), the verdict is decided from the accumulated spectra, and the alarm
+//! latches it: a fault (or a higher level) is raised after `alarm_raise_hops`
+//! consecutive hops, cleared after `alarm_clear_hops`. The verdict of the window alone
+//! goes to /diagnostics (`window_fault`), not into the alarm.
 
 use std::time::Instant;
 
 use crate::bearing::{fault_frequencies, Bearing};
+use crate::diagnosis::evidence::{Evidence, Restart};
+use crate::diagnosis::levels::iso_index;
+use crate::diagnosis::severity::level_of;
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
-use crate::dsp::{amplitude_spectrum, Spectrum, Window};
 use crate::monitor::{
-    continuity_problem, InputProblem, InputQuality, ProblemLevel, RollingWindow, WindowConfig,
+    continuity_problem, InputProblem, InputQuality, Latch, ProblemLevel, RollingWindow,
+    WindowConfig,
 };
 use crate::ros::diagnostics::AnalysisFailures;
 use crate::ros::messages::builtin_interfaces::Time;
@@ -17,46 +28,37 @@ use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity};
 use crate::ros::reports::MarkedLine;
 
 use super::expectations::ExpectationCache;
+use super::hop_report::{
+    fault_name, inner_race_slip, level_byte, level_text, model_lines, spectra,
+};
 use super::params::MonitorSettings;
-
-/// The wire name of a fault family (`FaultSeverity.fault`).
-pub fn fault_name(f: Fault) -> &'static str {
-    match f {
-        Fault::InnerRace => "inner_race",
-        Fault::OuterRace => "outer_race",
-        Fault::Ball => "ball",
-        Fault::Cage => "cage",
-        Fault::None => "none",
-    }
-}
-
-fn level_byte(l: Level) -> u8 {
-    match l {
-        Level::Ok => FaultSeverity::OK,
-        Level::Warn => FaultSeverity::WARN,
-        Level::Error => FaultSeverity::ERROR,
-    }
-}
 
 /// The latest result of a channel, for /diagnostics.
 #[derive(Debug, Clone)]
 pub struct LastResult {
-    /// Fault family name.
+    /// Latched fault family name (the alarm).
     pub fault: &'static str,
-    /// Confidence 0..1.
+    /// The accumulated evidence's verdict this hop.
+    pub evidence_fault: &'static str,
+    /// The window's own verdict this hop.
+    pub window_fault: &'static str,
+    /// Confidence 0..1 (of the accumulated verdict).
     pub confidence: f64,
     /// Severity index 0..1.
     pub severity: f64,
-    /// OK / WARN / ERROR.
+    /// Latched OK / WARN / ERROR.
     pub level: u8,
     /// Shaft speed used [r/min].
     pub rpm: f64,
     /// Kinematic BPFI at that speed [Hz].
     pub bpfi_hz: f64,
-    /// The diagnosis reason.
-    pub reason: String,
-    /// Whether the model's curve was used.
+    /// The status text: level, overall velocity and ISO zone, fault and why.
+    pub message: String,
+    /// Whether the model's prediction was used.
     pub model_used: bool,
+    /// Effective number of averaged spectra, and the evidence's age [s].
+    pub averages: f64,
+    pub evidence_age_s: f64,
 }
 
 /// Outputs of one hop.
@@ -72,6 +74,12 @@ pub struct Channel {
     /// The sensor frame (hardware_id in /diagnostics).
     pub frame_id: String,
     window: RollingWindow,
+    evidence: Evidence,
+    fault_alarm: Latch<Fault>,
+    iso_alarm: Latch<Level>,
+    /// Evidence restarts (speed or load jumps) and the latest reason.
+    pub evidence_restarts: u64,
+    pub last_restart: Option<String>,
     /// Latest result.
     pub last: Option<LastResult>,
     /// Hops analysed / failed / batches rejected.
@@ -100,6 +108,11 @@ impl Channel {
                 hop_s: s.hop_s,
                 ..WindowConfig::default()
             }),
+            evidence: Evidence::new(s.evidence()),
+            fault_alarm: Latch::new(Fault::None),
+            iso_alarm: Latch::new(Level::Ok),
+            evidence_restarts: 0,
+            last_restart: None,
             last: None,
             hops: 0,
             failures: AnalysisFailures::default(),
@@ -107,6 +120,12 @@ impl Channel {
             latencies_ms: Vec::new(),
             quality: InputQuality::default(),
         }
+    }
+
+    /// The input checks dropped a batch of this channel: the window bridges its hole
+    /// and the evidence goes on (see [`RollingWindow::dropped_batch`]).
+    pub fn dropped_batch(&mut self) {
+        self.window.dropped_batch();
     }
 
     /// Appends a batch (samples in m/s^2, first at `stamp_s`); when a hop is due, runs
@@ -135,6 +154,13 @@ impl Channel {
             self.last_error = Some(e.to_string());
             return None;
         }
+        let bins = (settings.model_speed_bin_rpm, settings.model_load_bin_n);
+        if self.hops == 0 && settings.use_model {
+            // ask for the model early, so that the first hop has its prediction
+            if let Some(rpm) = rpm.filter(|r| *r > 0.0) {
+                let _ = cache.get_or_request(bearing, rpm, settings.load_n, rate_hz, bins);
+            }
+        }
         let (end_s, block) = self.window.take_if_due()?;
         let Some(rpm) = rpm else {
             self.quality.record(InputProblem::SpeedMissing, now_s);
@@ -142,48 +168,88 @@ impl Channel {
         };
         // a stopped shaft (0 r/min) is flagged where the speed arrives
         let rpm = Some(rpm).filter(|r| *r > 0.0)?;
-        let expectation = if settings.use_model {
-            cache.get_or_request(
-                bearing,
-                rpm,
-                settings.load_n,
-                rate_hz,
-                (settings.model_speed_bin_rpm, settings.model_load_bin_n),
-            )
+        let shaft_hz = rpm / 60.0;
+        let prediction = if settings.use_model {
+            cache.get_or_request(bearing, rpm, settings.load_n, rate_hz, bins)
         } else {
             None
         };
+        let expectation = prediction.as_ref().map(|p| &p.expectation);
         let config = AnalysisConfig::default();
-        let result = diagnosis::analyze(
-            &block,
-            rate_hz,
-            Unit::MetersPerSecondSquared,
-            rpm / 60.0,
+        let unit = Unit::MetersPerSecondSquared;
+        let spectra_of_block =
+            match diagnosis::block_spectra(&block, rate_hz, unit, shaft_hz, bearing, &config) {
+                Ok(s) => s,
+                Err(e) => {
+                    self.failures.record(now_s, e.to_string());
+                    self.last_error = Some(e.to_string());
+                    return None;
+                }
+            };
+        self.failures.succeeded();
+        let restart = self.evidence.update(
+            end_s,
+            shaft_hz,
+            settings.load_n,
+            settings.window_s,
+            &spectra_of_block.paths,
+        );
+        if let Some(r) = restart.filter(|r| *r != Restart::Started) {
+            self.evidence_restarts += 1;
+            self.last_restart = Some(r.to_string());
+        }
+        let accumulated = self.evidence.spectra(shaft_hz);
+        let d = diagnosis::decide(
+            &spectra_of_block,
+            &accumulated,
+            self.evidence.averages(),
             bearing,
             &config,
-            expectation.as_ref(),
+            expectation,
         );
-        let d = match result {
-            Ok(d) => d,
-            Err(e) => {
-                self.failures.record(now_s, e.to_string());
-                self.last_error = Some(e.to_string());
-                return None;
-            }
+        let window_fault = if self.evidence.averages() > 1.0 {
+            diagnosis::decide(
+                &spectra_of_block,
+                &spectra_of_block.paths,
+                1.0,
+                bearing,
+                &config,
+                None,
+            )
+            .fault
+        } else {
+            d.fault
         };
-        self.failures.succeeded();
         self.hops += 1;
         let header = Header::new(Time::from_nanos((end_s * 1e9) as i64), &self.frame_id);
-        let severity = self.report(&d, header.clone(), bearing, rpm, expectation.is_some());
+        let defect_m = d
+            .severity
+            .equivalent_defect_um
+            .unwrap_or(settings.warn_defect_um)
+            * 1e-6;
+        let lines = model_lines(
+            prediction.as_ref(),
+            defect_m,
+            bearing,
+            shaft_hz,
+            &spectra_of_block.accel,
+            rate_hz,
+            inner_race_slip(&d),
+        );
+        let mut severity = self.report(&d, header.clone(), bearing, rpm, settings, window_fault);
+        for l in &lines {
+            let line = MarkedLine {
+                name: l.name.clone(),
+                hz: l.hz,
+            };
+            severity.push_line(&line, l.expected, l.measured);
+        }
+        if let Some(last) = self.last.as_mut() {
+            last.model_used = prediction.is_some();
+        }
         let spectra = if settings.publish_spectrum {
-            spectra(
-                &block,
-                rate_hz,
-                &d,
-                header,
-                &severity,
-                settings.spectrum_max_bins,
-            )
+            let max_bins = settings.spectrum_max_bins;
+            spectra(&block, rate_hz, &d, header, &severity, &lines, max_bins)
         } else {
             Vec::new()
         };
@@ -197,51 +263,74 @@ impl Channel {
         Some(HopOutput { severity, spectra })
     }
 
+    /// The FaultSeverity of the hop: the latched fault and level (hysteresis on the
+    /// accumulated verdict and on the ISO level), the accumulated confidence.
     fn report(
         &mut self,
         d: &Diagnosis,
         header: Header,
         bearing: &Bearing,
         rpm: f64,
-        model_used: bool,
+        settings: &MonitorSettings,
+        window_fault: Fault,
     ) -> FaultSeverity {
+        let h = settings.hysteresis();
+        let fault = *self.fault_alarm.update(d.fault, d.fault == Fault::None, h);
+        let config = AnalysisConfig::default();
+        let iso_seen = level_of(iso_index(
+            d.velocity_rms_mm_s,
+            config.machine_group,
+            config.support,
+        ));
+        let lowering = iso_seen < *self.iso_alarm.state();
+        let iso_level = *self.iso_alarm.update(iso_seen, lowering, h);
+        let fault_level = match fault {
+            Fault::None => Level::Ok,
+            f if f == d.fault => d.severity.level.max(Level::Warn),
+            _ => Level::Warn,
+        };
+        let level = iso_level.max(fault_level);
         let f = fault_frequencies(bearing, rpm / 60.0);
         let mut m = FaultSeverity::kinematics(header, &bearing.id, rpm, &f);
-        m.fault = fault_name(d.fault).to_string();
-        m.confidence = d.confidence;
+        m.fault = fault_name(fault).to_string();
+        m.confidence = if fault == d.fault { d.confidence } else { 0.0 };
         m.severity_index = d.severity.index;
-        m.level = level_byte(d.severity.level);
-        m.equivalent_defect_um = d.severity.equivalent_defect_um.unwrap_or(0.0);
+        m.level = level_byte(level);
+        m.equivalent_defect_um = if fault == d.fault {
+            d.severity.equivalent_defect_um.unwrap_or(0.0)
+        } else {
+            0.0
+        };
         m.calibrated = d.severity.calibrated;
         m.velocity_rms_mm_s = d.velocity_rms_mm_s;
         m.iso_zone = format!("{:?}", d.iso_zone);
-        if let Some(fam) = d
-            .families
-            .iter()
-            .find(|fr| fr.family.name() == d.fault_family_name())
-        {
-            for (h, hz) in (1..=3).map(|h| (h, f64::from(h) * fam.expected_hz)) {
-                let line = MarkedLine {
-                    name: format!("{h}x{}", fam.family.name()),
-                    hz,
-                };
-                let measured = d
-                    .envelope_spectrum
-                    .values
-                    .get(d.envelope_spectrum.bin(hz))
-                    .map_or(0.0, |v| v.max(0.0).sqrt());
-                m.push_line(&line, 0.0, measured);
-            }
-        }
+        let verdict = match fault {
+            Fault::None => "no bearing fault found".to_string(),
+            f => format!("{} (confidence {:.2})", fault_name(f), m.confidence),
+        };
+        let averages = self.evidence.averages();
+        let message = format!(
+            "level {}: overall velocity {:.1} mm/s, ISO zone {}; {verdict} [evidence: {:.0} averages over {:.0} s: {}]",
+            level_text(level),
+            d.velocity_rms_mm_s,
+            m.iso_zone,
+            averages,
+            self.evidence.age_s(),
+            d.reason
+        );
         self.last = Some(LastResult {
-            fault: fault_name(d.fault),
-            confidence: d.confidence,
+            fault: fault_name(fault),
+            evidence_fault: fault_name(d.fault),
+            window_fault: fault_name(window_fault),
+            confidence: m.confidence,
             severity: d.severity.index,
             level: m.level,
             rpm,
             bpfi_hz: f.bpfi_hz,
-            reason: d.reason.clone(),
-            model_used,
+            message,
+            model_used: false,
+            averages,
+            evidence_age_s: self.evidence.age_s(),
         });
         m
     }
@@ -275,7 +364,7 @@ impl Channel {
                 DiagnosticStatus::OK,
                 "waiting for the first full window".into(),
             ),
-            (None, Some(r)) => (r.level, format!("{}: {}", r.fault, r.reason)),
+            (None, Some(r)) => (r.level, r.message.clone()),
         };
         let (level, message) = match quality.recent(now_s, PROBLEM_HOLD_S) {
             Some((worst, problems)) => {
@@ -301,6 +390,8 @@ impl Channel {
         let r = self.last.as_ref();
         let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
             .with_value("fault", r.map_or("none", |r| r.fault))
+            .with_value("evidence_fault", r.map_or("none", |r| r.evidence_fault))
+            .with_value("window_fault", r.map_or("none", |r| r.window_fault))
             .with_value(
                 "confidence",
                 format!("{:.3}", r.map_or(0.0, |r| r.confidence)),
@@ -312,8 +403,20 @@ impl Channel {
                 format!("{:.3}", r.map_or(0.0, |r| r.bpfi_hz)),
             )
             .with_value("model_prediction", r.is_some_and(|r| r.model_used))
+            .with_value(
+                "evidence_averages",
+                format!("{:.1}", r.map_or(0.0, |r| r.averages)),
+            )
+            .with_value(
+                "evidence_age_s",
+                format!("{:.1}", r.map_or(0.0, |r| r.evidence_age_s)),
+            )
+            .with_value("evidence_restarts", self.evidence_restarts)
             .with_value("hops", self.hops)
             .with_value("failed_hops", self.failures.total);
+        if let Some(why) = &self.last_restart {
+            s = s.with_value("evidence_last_restart", why);
+        }
         if let Some((p50, p99, max)) = self.latency_figures() {
             s = s
                 .with_value("hop_latency_p50_ms", format!("{p50:.2}"))
@@ -327,101 +430,5 @@ impl Channel {
             s = s.with_value(&key, value);
         }
         s
-    }
-}
-
-trait FaultFamilyName {
-    fn fault_family_name(&self) -> &'static str;
-}
-
-impl FaultFamilyName for Diagnosis {
-    fn fault_family_name(&self) -> &'static str {
-        match self.fault {
-            Fault::InnerRace => diagnosis::FaultFamily::InnerRace.name(),
-            Fault::OuterRace => diagnosis::FaultFamily::OuterRace.name(),
-            Fault::Ball => diagnosis::FaultFamily::Ball.name(),
-            Fault::Cage => diagnosis::FaultFamily::Cage.name(),
-            Fault::None => "",
-        }
-    }
-}
-
-/// Peak-hold decimation to at most `max_bins` bins (a line never disappears).
-pub fn decimate(s: &Spectrum, max_bins: usize) -> Spectrum {
-    let factor = s.values.len().div_ceil(max_bins.max(1)).max(1);
-    Spectrum {
-        start_hz: s.start_hz,
-        step_hz: s.step_hz * factor as f64,
-        values: s
-            .values
-            .chunks(factor)
-            .map(|c| c.iter().copied().fold(0.0, f64::max))
-            .collect(),
-    }
-}
-
-fn spectra(
-    block: &[f64],
-    fs: f64,
-    d: &Diagnosis,
-    header: Header,
-    report: &FaultSeverity,
-    max_bins: usize,
-) -> Vec<DiagnosticSpectrum> {
-    let mut lines = vec![MarkedLine {
-        name: "FR".into(),
-        hz: report.shaft_rpm / 60.0,
-    }];
-    for (name, hz) in [
-        ("BPFI", report.bpfi_hz),
-        ("BPFO", report.bpfo_hz),
-        ("BSF", report.bsf_hz),
-        ("FTF", report.ftf_hz),
-    ] {
-        lines.push(MarkedLine {
-            name: name.into(),
-            hz,
-        });
-        lines.push(MarkedLine {
-            name: format!("2x{name}"),
-            hz: 2.0 * hz,
-        });
-    }
-    let mut out = Vec::new();
-    if let Ok(raw) = amplitude_spectrum(block, fs, Window::Hann) {
-        out.push(DiagnosticSpectrum::from_spectrum(
-            header.clone(),
-            DiagnosticSpectrum::RAW,
-            &decimate(&raw, max_bins),
-            &lines,
-        ));
-    }
-    out.push(DiagnosticSpectrum::from_spectrum(
-        header,
-        DiagnosticSpectrum::ENVELOPE,
-        &decimate(&d.envelope_spectrum, max_bins),
-        &lines,
-    ));
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn decimation_keeps_peaks_and_bounds_the_size() {
-        let mut values = vec![0.0; 100_000];
-        values[77_777] = 5.0;
-        let s = Spectrum {
-            start_hz: 0.0,
-            step_hz: 0.25,
-            values,
-        };
-        let d = decimate(&s, 4096);
-        assert!(d.values.len() <= 4096);
-        assert_eq!(d.values.iter().copied().fold(0.0, f64::max), 5.0);
-        let k = d.values.iter().position(|&v| v == 5.0).unwrap();
-        assert!((d.frequency(k) - 77_777.0 * 0.25).abs() <= d.step_hz);
     }
 }

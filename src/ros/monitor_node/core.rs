@@ -72,7 +72,11 @@ impl MonitorCore {
         if *current == self.applied {
             return;
         }
-        if current.window_s != self.applied.window_s || current.hop_s != self.applied.hop_s {
+        let evidence_changed = current.evidence() != self.applied.evidence();
+        if current.window_s != self.applied.window_s
+            || current.hop_s != self.applied.hop_s
+            || evidence_changed
+        {
             for c in self.channels.values_mut() {
                 *c = Channel::new(&c.frame_id, current);
             }
@@ -199,6 +203,7 @@ impl MonitorCore {
             Ok(batch) => batch,
             Err(problem) => {
                 channel.quality.record(problem, now_s);
+                channel.dropped_batch();
                 return None;
             }
         };

@@ -9,6 +9,7 @@
 pub mod analysis;
 pub mod core;
 pub mod expectations;
+pub mod hop_report;
 pub mod params;
 
 use std::cell::RefCell;

@@ -37,6 +37,12 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("max_batch_samples", Integer(65_536)),
         ("max_channels", Integer(64)),
         ("input_queue_depth", Integer(64)),
+        ("evidence_time_s", Double(30.0)),
+        ("evidence_speed_jump", Double(0.03)),
+        ("evidence_load_jump", Double(0.2)),
+        ("alarm_raise_hops", Integer(3)),
+        ("alarm_clear_hops", Integer(6)),
+        ("warn_defect_um", Double(5.0)),
     ]
 }
 
@@ -70,6 +76,17 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("input_queue_depth", Integer(n)) if !(1..=10_000).contains(n) => {
             Err(format!("input_queue_depth must be 1..=10000, got {n}"))
         }
+        ("evidence_time_s", Double(v)) if !(v.is_finite() && (0.0..=3600.0).contains(v)) => Err(
+            format!("evidence_time_s must be 0..=3600 s (0: no accumulation), got {v}"),
+        ),
+        ("evidence_speed_jump", Double(v)) => {
+            positive(name, *v, crate::diagnosis::evidence::MAX_DRIFT)
+        }
+        ("evidence_load_jump", Double(v)) => positive(name, *v, 10.0),
+        ("alarm_raise_hops" | "alarm_clear_hops", Integer(n)) if !(1..=1000).contains(n) => {
+            Err(format!("{name} must be 1..=1000, got {n}"))
+        }
+        ("warn_defect_um", Double(v)) => positive(name, *v, 1e4),
         ("vibration_input", Str(s)) if !VIBRATION_INPUTS.contains(&s.as_str()) => Err(format!(
             "vibration_input must be one of {VIBRATION_INPUTS:?}, got {s:?}"
         )),
@@ -164,6 +181,18 @@ pub struct MonitorSettings {
     pub max_channels: usize,
     /// History depth of the input readers (start-up only).
     pub input_queue_depth: usize,
+    /// Forgetting time of the accumulated evidence [s] (0: each window alone).
+    pub evidence_time_s: f64,
+    /// Relative speed change between hops that restarts the evidence.
+    pub evidence_speed_jump: f64,
+    /// Relative load change between hops that restarts the evidence.
+    pub evidence_load_jump: f64,
+    /// Consecutive hops before a fault or a higher level is raised.
+    pub alarm_raise_hops: u32,
+    /// Consecutive hops before a fault is cleared or a level lowered.
+    pub alarm_clear_hops: u32,
+    /// Defect size [um] of the expected lines when no equivalent defect is estimated.
+    pub warn_defect_um: f64,
 }
 
 impl Default for MonitorSettings {
@@ -190,11 +219,36 @@ impl Default for MonitorSettings {
             max_batch_samples: 65_536,
             max_channels: 64,
             input_queue_depth: 64,
+            evidence_time_s: 30.0,
+            evidence_speed_jump: 0.03,
+            evidence_load_jump: 0.2,
+            alarm_raise_hops: 3,
+            alarm_clear_hops: 6,
+            warn_defect_um: 5.0,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
         }
         s
+    }
+}
+
+impl MonitorSettings {
+    /// The evidence accumulation settings.
+    pub fn evidence(&self) -> crate::diagnosis::evidence::EvidenceConfig {
+        crate::diagnosis::evidence::EvidenceConfig {
+            time_s: self.evidence_time_s,
+            speed_jump: self.evidence_speed_jump,
+            load_jump: self.evidence_load_jump,
+        }
+    }
+
+    /// The alarm hysteresis.
+    pub fn hysteresis(&self) -> crate::monitor::Hysteresis {
+        crate::monitor::Hysteresis {
+            raise_hops: self.alarm_raise_hops,
+            clear_hops: self.alarm_clear_hops,
+        }
     }
 }
 
@@ -233,6 +287,12 @@ impl NodeSettings for MonitorSettings {
             ("max_batch_samples", Integer(n)) => self.max_batch_samples = (*n).max(16) as usize,
             ("max_channels", Integer(n)) => self.max_channels = (*n).max(1) as usize,
             ("input_queue_depth", Integer(n)) => self.input_queue_depth = (*n).max(1) as usize,
+            ("evidence_time_s", Double(v)) => self.evidence_time_s = *v,
+            ("evidence_speed_jump", Double(v)) => self.evidence_speed_jump = *v,
+            ("evidence_load_jump", Double(v)) => self.evidence_load_jump = *v,
+            ("alarm_raise_hops", Integer(n)) => self.alarm_raise_hops = (*n).clamp(1, 1000) as u32,
+            ("alarm_clear_hops", Integer(n)) => self.alarm_clear_hops = (*n).clamp(1, 1000) as u32,
+            ("warn_defect_um", Double(v)) => self.warn_defect_um = *v,
             _ => {}
         }
     }
@@ -285,6 +345,12 @@ mod tests {
             ("max_batch_samples", Integer(0)),
             ("max_channels", Integer(0)),
             ("input_queue_depth", Integer(-3)),
+            ("evidence_time_s", d(-1.0)),
+            ("evidence_speed_jump", d(0.5)),
+            ("evidence_load_jump", d(0.0)),
+            ("alarm_raise_hops", Integer(0)),
+            ("alarm_clear_hops", Integer(5000)),
+            ("warn_defect_um", d(0.0)),
         ];
         for (name, value) in &refused {
             let reason = validate(name, value).expect_err(name);

@@ -1,0 +1,221 @@
+//! The spectra of one block, before any decision: levels and the squared-envelope
+//! spectrum of each processing path (M1 raw, M2 pre-whitened, M3 band). The decision
+//! ([`super::decide`]) runs on these, or on their average over hops
+//! ([`super::evidence::Evidence`]).
+
+use super::config::{AnalysisConfig, BandChoice, Unit};
+use super::families::{family_lines, family_orders, FaultFamily};
+use super::levels::{iso_boundaries_mm_s, iso_zone, OverallLevels};
+use super::DiagnosisError;
+use crate::bearing::{Bearing, FaultOrders};
+use crate::dsp;
+
+/// Fewest samples accepted (a shorter block cannot resolve a slip factor).
+const MIN_SAMPLES: usize = 2048;
+
+/// The squared-envelope spectrum of one processing path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSpectrum {
+    /// `M1 raw`, `M2 prewhitened`, `M3 kurtogram band` or `M3 user band`.
+    pub name: String,
+    /// Demodulation band [Hz].
+    pub band_hz: [f64; 2],
+    /// Squared-envelope spectrum (amplitudes, uniform axis from 0 Hz).
+    pub spectrum: dsp::Spectrum,
+}
+
+/// Everything computed from one block that the decision needs.
+#[derive(Debug, Clone)]
+pub struct BlockSpectra {
+    pub fs_hz: f64,
+    /// Shaft speed of the block [Hz].
+    pub shaft_hz: f64,
+    /// The block in m/s^2 (for the fault line's amplitude).
+    pub accel: Vec<f64>,
+    pub levels: OverallLevels,
+    pub paths: Vec<PathSpectrum>,
+    /// The fast kurtogram of the band path (when the band came from it).
+    pub kurtogram: Option<dsp::Kurtogram>,
+}
+
+/// The highest line searched at `shaft_hz` (all families, all harmonics, at slip_max) [Hz].
+pub(crate) fn top_line_hz(orders: &FaultOrders, shaft_hz: f64, config: &AnalysisConfig) -> f64 {
+    FaultFamily::ALL
+        .iter()
+        .flat_map(|&f| family_lines(f, orders, config.harmonics))
+        .map(|l| l.order)
+        .fold(0.0, f64::max)
+        * shaft_hz
+        * config.slip_max
+}
+
+/// Levels and per-path envelope spectra of one block of acceleration samples.
+///
+/// `samples` in `unit`, sampled at `fs` [Hz]; `shaft_hz` the (nominal) shaft speed.
+/// Errors for an unusable block or settings: bad rate, too short, non-finite samples,
+/// no speed, a fault fundamental beyond Nyquist.
+pub fn block_spectra(
+    samples: &[f64],
+    fs: f64,
+    unit: Unit,
+    shaft_hz: f64,
+    bearing: &Bearing,
+    config: &AnalysisConfig,
+) -> Result<BlockSpectra, DiagnosisError> {
+    check_config(config)?;
+    if !(shaft_hz.is_finite() && shaft_hz > 0.0) {
+        return Err(DiagnosisError::BadShaftSpeed(shaft_hz));
+    }
+    dsp::check_signal(samples, fs, MIN_SAMPLES)?;
+    let orders = FaultOrders::of(bearing);
+    let nyquist = 0.5 * fs;
+    for family in FaultFamily::ALL {
+        let hz = family_orders(family, &orders).0 * shaft_hz;
+        if hz * config.slip_max >= nyquist {
+            return Err(DiagnosisError::AboveNyquist {
+                family: family.name(),
+                hz,
+                slip: config.slip_max,
+                limit_hz: nyquist,
+                fs,
+            });
+        }
+    }
+    let fastest = FaultFamily::ALL
+        .iter()
+        .map(|&f| family_orders(f, &orders).0)
+        .fold(0.0, f64::max)
+        * shaft_hz
+        * config.slip_max;
+    let need_fs = 8.0 * 2.0 * fastest;
+    if fs < need_fs {
+        return Err(DiagnosisError::SampleRateTooLow { fs, need_fs });
+    }
+    let scale = unit.to_m_s2();
+    let accel: Vec<f64> = samples.iter().map(|x| x * scale).collect();
+    let levels = overall_levels(&accel, fs, config)?;
+    let top_hz = top_line_hz(&orders, shaft_hz, config);
+    let (paths, kurtogram) = run_paths(&accel, fs, top_hz, config)?;
+    Ok(BlockSpectra {
+        fs_hz: fs,
+        shaft_hz,
+        accel,
+        levels,
+        paths,
+        kurtogram,
+    })
+}
+
+fn check_config(c: &AnalysisConfig) -> Result<(), DiagnosisError> {
+    let bad = |m: &str| Err(DiagnosisError::BadConfig(m.to_string()));
+    if !(1..=12).contains(&c.harmonics) {
+        return bad("harmonics must be in 1..=12");
+    }
+    let slip_ok = (0.8..=1.0).contains(&c.slip_min) && (1.0..=1.2).contains(&c.slip_max);
+    if !slip_ok {
+        return bad("slip range must satisfy 0.8 <= slip_min <= 1 <= slip_max <= 1.2");
+    }
+    if !(c.false_alarm > 0.0 && c.false_alarm < 0.5) {
+        return bad("false_alarm must be in (0, 0.5)");
+    }
+    if !(c.floor_halfwidth_hz.is_finite() && c.floor_halfwidth_hz > 0.0) {
+        return bad("floor_halfwidth_hz must be > 0");
+    }
+    if !(c.shaft_tolerance >= 0.0 && c.shaft_tolerance < 0.05) {
+        return bad("shaft_tolerance must be in [0, 0.05)");
+    }
+    if !(c.max_score_ratio > 0.0 && c.max_score_ratio <= 1.0) {
+        return bad("max_score_ratio must be in (0, 1]");
+    }
+    if c.line_halfwidth_bins > 10 {
+        return bad("line_halfwidth_bins must be <= 10");
+    }
+    Ok(())
+}
+
+fn overall_levels(
+    accel: &[f64],
+    fs: f64,
+    config: &AnalysisConfig,
+) -> Result<OverallLevels, DiagnosisError> {
+    let l = dsp::overall_levels(accel, fs)?;
+    let v = l.velocity_rms_m_s * 1e3;
+    Ok(OverallLevels {
+        acceleration_rms_m_s2: l.acceleration_rms_m_s2,
+        velocity_rms_mm_s: v,
+        crest_factor: l.crest_factor,
+        kurtosis: l.plain_kurtosis,
+        iso_zone: iso_zone(v, config.machine_group, config.support),
+        iso_boundaries_mm_s: iso_boundaries_mm_s(config.machine_group, config.support),
+    })
+}
+
+/// The broad demodulation band of M1/M2: from three times the highest searched line
+/// (so that the envelope's own content is not in the band) to 0.98 x Nyquist.
+fn broad_band(fs: f64, top_hz: f64) -> (f64, f64) {
+    let high = 0.49 * fs;
+    let low = (3.0 * top_hz).min(0.5 * high);
+    (low, high)
+}
+
+fn path(
+    name: &str,
+    signal: &[f64],
+    fs: f64,
+    band: (f64, f64),
+) -> Result<PathSpectrum, DiagnosisError> {
+    Ok(PathSpectrum {
+        name: name.to_string(),
+        band_hz: [band.0, band.1],
+        spectrum: dsp::envelope_spectrum(signal, fs, band)?,
+    })
+}
+
+fn run_paths(
+    accel: &[f64],
+    fs: f64,
+    top_hz: f64,
+    config: &AnalysisConfig,
+) -> Result<(Vec<PathSpectrum>, Option<dsp::Kurtogram>), DiagnosisError> {
+    let broad = broad_band(fs, top_hz);
+    let whitened = if config.prewhiten {
+        Some(dsp::cepstral_prewhiten(accel)?)
+    } else {
+        None
+    };
+    let mut paths = vec![path("M1 raw", accel, fs, broad)?];
+    if let Some(w) = &whitened {
+        paths.push(path("M2 prewhitened", w, fs, broad)?);
+    }
+    let band_signal = whitened.as_deref().unwrap_or(accel);
+    let mut kurtogram = None;
+    let (name, band) = match config.band {
+        BandChoice::Fixed { low_hz, high_hz } => {
+            dsp::check_band((low_hz, high_hz), fs)?;
+            ("M3 user band", (low_hz, high_hz))
+        }
+        BandChoice::Kurtogram => {
+            let (band, k) = kurtogram_band(band_signal, fs, top_hz)?;
+            kurtogram = Some(k);
+            ("M3 kurtogram band", band)
+        }
+    };
+    paths.push(path(name, band_signal, fs, band)?);
+    Ok((paths, kurtogram))
+}
+
+/// The fast kurtogram's most impulsive band among those at least `top_hz` wide (so that
+/// the envelope spectrum reaches every searched line) and starting above the searched
+/// lines and the shaft harmonics among them (at least 2 x `top_hz`), and the kurtogram.
+fn kurtogram_band(
+    signal: &[f64],
+    fs: f64,
+    top_hz: f64,
+) -> Result<((f64, f64), dsp::Kurtogram), DiagnosisError> {
+    let k = dsp::kurtogram(signal, fs, None)?;
+    let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), 2.0 * top_hz) {
+        Some(cell) => k.band_of(&cell)?,
+        None => broad_band(fs, top_hz),
+    };
+    Ok((band, k))
+}
