@@ -4,7 +4,6 @@
 
 mod common;
 
-
 use bearing_monitor::cli::bag::{write, WriteArgs};
 use bearing_monitor::ros::bag::{cdr, Bag, BagError, BagWriter, OfferedQos};
 use bearing_monitor::ros::messages::builtin_interfaces::Time;

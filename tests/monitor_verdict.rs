@@ -252,10 +252,12 @@ fn spoiled_batches_do_not_change_the_verdict_on_a_looped_record() {
         clean.len(),
         spoiled.len()
     );
+    // about 30 % of the batches are spoiled: hops come per hop_s of good data
     assert!(
-        s.len() > 30,
-        "the spoiled stream gave only {} hops after the first pass",
-        s.len()
+        10 * s.len() >= 6 * c.len(),
+        "the spoiled stream gave only {} of {} hops after the first pass",
+        s.len(),
+        c.len()
     );
     assert!(c.iter().all(|f| f == whole), "clean: {c:?}");
     assert!(s.iter().all(|f| f == whole), "spoiled: {s:?}");

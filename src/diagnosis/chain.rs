@@ -89,7 +89,7 @@ pub fn decide(
     let curve = expectation
         .filter(|e| diagnosed.is_some_and(|d| d.family == e.family))
         .map(|e| &e.defect_curve);
-    let levels = block.levels.clone();
+    let levels = block.levels;
     let severity = severity(&SeverityInput {
         iso_index: iso_index(
             levels.velocity_rms_mm_s,

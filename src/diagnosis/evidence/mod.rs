@@ -123,7 +123,7 @@ pub struct Evidence {
 /// (sum w(t) w(t + dt) / sum w^2)^2 (0 beyond the window).
 pub fn overlap_correlation(dt_s: f64, window_s: f64) -> f64 {
     let shift = (dt_s / window_s).abs();
-    if !(shift < 1.0) {
+    if shift.is_nan() || shift >= 1.0 {
         return 0.0;
     }
     const N: usize = 512;
@@ -153,7 +153,7 @@ fn median_power(values: &[f64]) -> f64 {
 fn power_at(s: &Spectrum, hz: f64) -> Option<f64> {
     let x = (hz - s.start_hz) / s.step_hz;
     let i = x.floor();
-    if !(i >= 0.0) {
+    if i.is_nan() || i < 0.0 {
         return None;
     }
     let i = i as usize;

@@ -31,11 +31,14 @@ fn averages_follow_the_weights_and_restart_on_jumps() {
     let mut e = Evidence::new(EvidenceConfig::default());
     let s = line_spectrum(1.0, 2000, 150.0, 1);
     assert_eq!(
-        e.update(0.0, 30.0, 50.0, 1.0, &[s.clone()]),
+        e.update(0.0, 30.0, 50.0, 1.0, std::slice::from_ref(&s)),
         Some(Restart::Started)
     );
     for k in 1..200 {
-        assert_eq!(e.update(k as f64, 30.0, 50.0, 1.0, &[s.clone()]), None);
+        assert_eq!(
+            e.update(k as f64, 30.0, 50.0, 1.0, std::slice::from_ref(&s)),
+            None
+        );
     }
     // disjoint blocks, 1 s apart, tau 30 s: n -> (1 + d) / (1 - d), d = exp(-1/30)
     let d = (-1.0f64 / 30.0).exp();
@@ -48,23 +51,26 @@ fn averages_follow_the_weights_and_restart_on_jumps() {
     // half-overlapping blocks count less than twice as many
     let mut o = Evidence::new(EvidenceConfig::default());
     for k in 0..400 {
-        o.update(0.5 * k as f64, 30.0, 50.0, 1.0, &[s.clone()]);
+        o.update(0.5 * k as f64, 30.0, 50.0, 1.0, std::slice::from_ref(&s));
     }
     let ratio = o.averages() / e.averages();
     assert!(ratio > 1.8 && ratio < 2.0, "{ratio}");
     // a speed jump, a load jump and time going back restart; a small drift does not
-    assert_eq!(e.update(200.0, 30.3, 50.0, 1.0, &[s.clone()]), None);
+    assert_eq!(
+        e.update(200.0, 30.3, 50.0, 1.0, std::slice::from_ref(&s)),
+        None
+    );
     assert!(matches!(
-        e.update(201.0, 33.0, 50.0, 1.0, &[s.clone()]),
+        e.update(201.0, 33.0, 50.0, 1.0, std::slice::from_ref(&s)),
         Some(Restart::SpeedJump { .. })
     ));
     assert_eq!(e.hops(), 1);
     assert!(matches!(
-        e.update(202.0, 33.0, 80.0, 1.0, &[s.clone()]),
+        e.update(202.0, 33.0, 80.0, 1.0, std::slice::from_ref(&s)),
         Some(Restart::LoadJump { .. })
     ));
     assert_eq!(
-        e.update(100.0, 33.0, 80.0, 1.0, &[s.clone()]),
+        e.update(100.0, 33.0, 80.0, 1.0, std::slice::from_ref(&s)),
         Some(Restart::TimeWentBack)
     );
     assert_eq!(e.averages(), 1.0);

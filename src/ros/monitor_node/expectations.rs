@@ -63,7 +63,7 @@ impl LineTable {
     pub fn at(&self, defect_m: f64) -> Vec<f64> {
         let d = &self.defects_m;
         let n = d.len();
-        if n < 2 || !(defect_m > 0.0) {
+        if n < 2 || defect_m.is_nan() || defect_m <= 0.0 {
             return vec![f64::NAN; self.lines.len()];
         }
         let seg = d.windows(2).position(|w| defect_m <= w[1]).unwrap_or(n - 2);
