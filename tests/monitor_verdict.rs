@@ -357,10 +357,9 @@ fn demo_inner_race_after_ten_seconds_and_healthy_none_on_every_hop() {
         ..SimSettings::default()
     };
     let (hops, _, message) = run_sim(&healthy, 25.0);
-    // (hops whose band reaches Nyquist fail and are not reported until issue 15's
-    // band-edge clamp lands: at least half of the 49 are reported)
+    // 49 hops in 25 s (1 s window, 0.5 s hop), none failed
     assert!(
-        hops.len() >= 25 && hops.iter().all(|h| h.fault == "none"),
+        hops.len() >= 48 && hops.iter().all(|h| h.fault == "none"),
         "{hops:?}"
     );
     assert!(
