@@ -3,7 +3,9 @@
     ros2 launch launch-scripts/bearing_monitor.launch.py namespace:=/line1/pump3
 
 The executables are the cargo binaries (target/release/bearing_sim, bearing_monitor); set
-BEARING_BIN_DIR to another folder if they are installed elsewhere.
+BEARING_BIN_DIR to another folder if they are installed elsewhere. Both run with
+BEARING_NO_NETNS=1: on a Jazzy machine DDS uses the machine's network, as every ROS 2
+node does (without it the nodes refuse to start outside launch-scripts/netns-run.sh).
 """
 
 import os
@@ -17,6 +19,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN_DIR = os.environ.get("BEARING_BIN_DIR", os.path.join(ROOT, "target", "release"))
 SIM_PARAMS = os.path.join(ROOT, "params", "sim.yaml")
 MONITOR_PARAMS = os.path.join(ROOT, "params", "monitor.yaml")
+# the nodes' opt-out of the private-namespace check (src/ros/node.rs NO_NETNS_ENV)
+REAL_NETWORK = {"BEARING_NO_NETNS": "1"}
 
 
 def generate_launch_description():
@@ -33,6 +37,7 @@ def generate_launch_description():
                     "-r",
                     ["__ns:=", namespace],
                 ],
+                additional_env=REAL_NETWORK,
                 output="screen",
             ),
             ExecuteProcess(
@@ -44,6 +49,7 @@ def generate_launch_description():
                     "-r",
                     ["__ns:=", namespace],
                 ],
+                additional_env=REAL_NETWORK,
                 output="screen",
             ),
         ]

@@ -42,6 +42,10 @@ demo_out=$(launch-scripts/demo.sh --debug --duration-s 12)
 echo "$demo_out" | tail -n 8
 echo "$demo_out" | grep -q "^summary: fault inner_race" || { echo "demo: no inner_race report" >&2; exit 1; }
 
+echo "== the README's by-hand ROS commands, pasted in order (launch-scripts/test-readme.sh)"
+cargo build --release --quiet --bins
+BEARING_README_SKIP_BUILD=1 launch-scripts/test-readme.sh
+
 echo "== rosbag2 bags with rosbags (launch-scripts/test-bags.sh)"
 launch-scripts/test-bags.sh
 

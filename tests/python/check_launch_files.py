@@ -19,9 +19,35 @@ def cargo_bins():
     return set(re.findall(r'\[\[bin\]\]\s*name\s*=\s*"([^"]+)"', text))
 
 
+def opt_out_variable():
+    """The variable the nodes' refusal checks (src/ros/node.rs NO_NETNS_ENV)."""
+    text = open(os.path.join(ROOT, "src", "ros", "node.rs"), encoding="utf-8").read()
+    found = re.search(r'NO_NETNS_ENV: &str = "([^"]+)"', text)
+    return found.group(1) if found else "NO_NETNS_ENV not found in src/ros/node.rs"
+
+
+def launch_py_envs(tree):
+    """The additional_env of every ExecuteProcess, resolved through module-level dicts."""
+    names = {}
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Dict):
+            for target in node.targets:
+                if isinstance(target, ast.Name):
+                    names[target.id] = node.value
+    envs = []
+    for call in ast.walk(tree):
+        if isinstance(call, ast.Call) and getattr(call.func, "id", "") == "ExecuteProcess":
+            env = next((k.value for k in call.keywords if k.arg == "additional_env"), None)
+            if isinstance(env, ast.Name):
+                env = names.get(env.id)
+            envs.append(ast.literal_eval(env) if isinstance(env, ast.Dict) else {})
+    return envs
+
+
 def main():
     failures = []
     bins = cargo_bins()
+    opt_out = opt_out_variable()
     py_path = os.path.join(ROOT, "launch-scripts", "bearing_monitor.launch.py")
     tree = ast.parse(open(py_path, encoding="utf-8").read(), py_path)
     funcs = [n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)]
@@ -35,10 +61,18 @@ def main():
         if params not in strings or not os.path.isfile(os.path.join(ROOT, "params", params)):
             failures.append(f"launch.py: params/{params} not named or missing")
 
+    envs = launch_py_envs(tree)
+    if len(envs) != 2 or any(e.get(opt_out) != "1" for e in envs):
+        failures.append(f"launch.py: not every ExecuteProcess sets {opt_out}=1: {envs}")
+
     xml_path = os.path.join(ROOT, "launch-scripts", "bearing_monitor.launch.xml")
     root = ET.parse(xml_path).getroot()
     if root.tag != "launch":
         failures.append("launch.xml: root element is not <launch>")
+    for e in root.iter("executable"):
+        env = {v.get("name"): v.get("value") for v in e.iter("env")}
+        if env.get(opt_out) != "1":
+            failures.append(f"launch.xml: {e.get('cmd', '')[:40]}...: no <env name=\"{opt_out}\" value=\"1\"/>")
     cmds = [e.get("cmd", "") for e in root.iter("executable")]
     if len(cmds) != 2:
         failures.append(f"launch.xml: expected 2 executables, got {len(cmds)}")
