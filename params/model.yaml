@@ -23,7 +23,7 @@ config:
   output:
     sample_rate_hz: 20000.0
     duration_s: 1.0
-    transient_s: 0.05       # discarded start (from the static equilibrium; ~15 decay times)
+    transient_s: 0.05       # discarded start (from the static equilibrium; 10 decay times 2 m_r / c_r = 5 ms)
     contact_loads: false    # also record the contact loads (bearing simulate --csv does)
   sensor_noise:
     rms_m_s2: 0.0           # white noise added to the housing sensor signal

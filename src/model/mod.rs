@@ -22,9 +22,9 @@
 //! **Defect** ([`defect`]): Nw waves of amplitude Ra over a span shorter than the ball
 //! spacing; profile `sine` (the article's) or `depression` (sin^2).
 //!
-//! **Integration** ([`integrate`]): fixed-step RK4 or adaptive Dormand-Prince 5(4) with
-//! per-component tolerances and dense output; the contact modes are at ~0.4-3 kHz and
-//! the ball modes at 20-60 kHz, so steps are ~1e-6..1e-5 s (the article's 1e-3 s
+//! **Integration** ([`integrate`]): fixed-step RK4, or adaptive Dormand-Prince 5(4) or
+//! RK4(3) (`rk43`) with per-component tolerances and dense output; the contact modes are
+//! at ~0.4-3 kHz and the ball modes at 20-60 kHz, so steps are ~1e-6..1e-5 s (the article's 1e-3 s
 //! diverges). Runs start from the static equilibrium of the healthy bearing
 //! (Newton) and discard `output.transient_s`.
 //!
@@ -36,8 +36,10 @@
 //! **Units** SI everywhere (m, N, s, Hz, kg). **Defaults** in `params/model.yaml`
 //! (compiled in): 900 r/min, W = 50 N, m_r = 1 kg, c_r = 400 N s/m, c_b = 20 N s/m,
 //! m_u e = 1e-5 kg m, clearance from the catalog, Nw = 3 over half the ball spacing,
-//! DOPRI5 rtol 1e-6 / atol 1e-11 m (velocities x 2 pi x 3 kHz rotor, 60 kHz balls), step
-//! cap 2e-4 s, output 20 kHz for 1 s after 0.05 s. The rotor mass,
+//! per model (`integrator_defaults`): full model rk43 rtol 3e-6 / atol 3e-11 m, reduced
+//! model DOPRI5 rtol 1e-6 / atol 1e-11 m (velocities x 2 pi x 3 kHz rotor, 60 kHz balls),
+//! step cap 2e-4 s; output 20 kHz for 1 s after a 0.05 s transient (10 rotor decay
+//! times, 2 m_r / c_r = 5 ms). The rotor mass,
 //! damping, imbalance, Nw, span and housing are ours, not the article's.
 
 pub mod contact;
