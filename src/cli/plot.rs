@@ -12,6 +12,55 @@ use std::sync::Once;
 pub struct Marker {
     pub label: String,
     pub hz: f64,
+    pub kind: MarkerKind,
+}
+
+/// What a marker shows: a peak found in the spectrum (a red dot on the peak, its name in
+/// red) or a position where a line is expected (a grey dashed line, its name in grey).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerKind {
+    Found,
+    Expected,
+}
+
+impl Marker {
+    /// A peak found at `hz`.
+    pub fn found(label: impl Into<String>, hz: f64) -> Marker {
+        Marker {
+            label: label.into(),
+            hz,
+            kind: MarkerKind::Found,
+        }
+    }
+
+    /// A position `hz` where a line is expected.
+    pub fn expected(label: impl Into<String>, hz: f64) -> Marker {
+        Marker {
+            label: label.into(),
+            hz,
+            kind: MarkerKind::Expected,
+        }
+    }
+}
+
+/// Rows of label text above a spectrum.
+pub const LABEL_ROWS: usize = 4;
+
+/// Places labels, each a pixel span (left, right), into at most `rows` rows so that no two
+/// labels of a row overlap (`gap_px` apart at least); earlier labels are placed first
+/// (give the important ones first). `None`: no room, the label is left out.
+pub fn layout_labels(spans: &[(i32, i32)], rows: usize, gap_px: i32) -> Vec<Option<usize>> {
+    let mut placed: Vec<Vec<(i32, i32)>> = vec![Vec::new(); rows];
+    spans
+        .iter()
+        .map(|&(l, r)| {
+            let row = placed
+                .iter()
+                .position(|row| row.iter().all(|&(a, b)| r + gap_px <= a || l >= b + gap_px))?;
+            placed[row].push((l, r));
+            Some(row)
+        })
+        .collect()
 }
 
 /// One panel: a spectrum on a frequency axis up to `max_hz`, with its markers.
@@ -219,32 +268,122 @@ where
     } else {
         lo = lo.min(0.0);
     }
-    let pad = (hi - lo).abs().max(1e-12) * 0.08;
+    // room above the data for LABEL_ROWS rows of names
+    let row_h = (hi - lo).abs().max(1e-12) * 0.07;
+    let top = hi + row_h * (LABEL_ROWS as f64 + 0.5);
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, ("sans-serif", 20))
         .margin(10)
+        .margin_right(30)
         .x_label_area_size(40)
-        .y_label_area_size(80)
-        .build_cartesian_2d(s.start_hz..max_hz, lo..hi + 3.0 * pad)?;
+        .y_label_area_size(90)
+        .build_cartesian_2d(s.start_hz..max_hz, lo..top)?;
     chart
         .configure_mesh()
         .x_desc("frequency [Hz]")
         .y_desc(p.y_label.as_str())
         .label_style(("sans-serif", 14))
         .draw()?;
+    let value_at = |hz: f64| {
+        // the largest bin within one bin of hz (a found peak sits on it)
+        let k = s.bin(hz);
+        (k.saturating_sub(1)..=k + 1)
+            .filter_map(|i| s.values.get(i))
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
     chart.draw_series(LineSeries::new(points, &BLUE))?;
-    for (i, m) in p.markers.iter().filter(|m| m.hz <= max_hz).enumerate() {
-        let color = RED.mix(0.6);
-        chart.draw_series(LineSeries::new(
-            vec![(m.hz, lo), (m.hz, hi + pad)],
-            color.stroke_width(1),
-        ))?;
-        let y = hi + pad * (1.0 + (i % 3) as f64 * 0.7);
-        chart.draw_series(std::iter::once(Text::new(
-            m.label.clone(),
-            (m.hz, y),
-            ("sans-serif", 12).into_font().color(&RED),
-        )))?;
+    let mut shown: Vec<&Marker> = p
+        .markers
+        .iter()
+        .filter(|m| m.hz >= s.start_hz && m.hz <= max_hz)
+        .collect();
+    // found peaks first: they get the rows nearest the data and are never crowded out
+    shown.sort_by_key(|m| m.kind != MarkerKind::Found);
+    let font = ("sans-serif", 12).into_font();
+    let (x_range, _) = chart.plotting_area().get_pixel_range();
+    let spans: Vec<(i32, i32)> = shown
+        .iter()
+        .map(|m| {
+            let x = chart.backend_coord(&(m.hz, lo)).0;
+            let w = area
+                .estimate_text_size(&m.label, &font.clone().into_text_style(area))
+                .map_or(7 * m.label.len() as i32, |(w, _)| w as i32);
+            // centred on the line, kept inside the plot
+            let left = (x - w / 2).clamp(x_range.start, (x_range.end - w).max(x_range.start));
+            (left, left + w)
+        })
+        .collect();
+    let rows = layout_labels(&spans, LABEL_ROWS, 4);
+    let grey = RGBColor(110, 110, 110);
+    for ((m, row), (left, _)) in shown.iter().zip(&rows).zip(&spans) {
+        let (color, label_color) = match m.kind {
+            MarkerKind::Found => (RED.mix(0.8), RED.to_rgba()),
+            MarkerKind::Expected => (grey.mix(0.7), grey.to_rgba()),
+        };
+        let label_y = row.map(|r| hi + row_h * (r as f64 + 1.0));
+        match m.kind {
+            MarkerKind::Found => {
+                let v = transform(value_at(m.hz)).max(lo);
+                chart.draw_series(std::iter::once(Circle::new((m.hz, v), 4, color.filled())))?;
+                if let Some(y) = label_y {
+                    chart.draw_series(LineSeries::new(
+                        vec![(m.hz, v), (m.hz, y)],
+                        color.stroke_width(1),
+                    ))?;
+                }
+            }
+            MarkerKind::Expected => {
+                let end = label_y.unwrap_or(hi);
+                chart.draw_series(DashedLineSeries::new(
+                    vec![(m.hz, lo), (m.hz, end)],
+                    4,
+                    4,
+                    color.stroke_width(1),
+                ))?;
+            }
+        }
+        if let Some(y) = label_y {
+            let (_, y0) = chart.backend_coord(&(m.hz, y));
+            let (bx, by) = area.get_base_pixel();
+            area.draw(&Text::new(
+                m.label.clone(),
+                (left - bx, y0 - by - 14),
+                font.clone().color(&label_color),
+            ))?;
+        }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_never_overlap_in_a_row() {
+        // 3xBPFI and 3xBPFI-1xfr 10 px apart, each 80 px wide, plus a far one
+        let spans = [
+            (100, 180),
+            (110, 190),
+            (400, 450),
+            (105, 185),
+            (120, 200),
+            (130, 210),
+        ];
+        let rows = layout_labels(&spans, 4, 4);
+        assert_eq!(rows[..4], [Some(0), Some(1), Some(0), Some(2)]);
+        assert_eq!(rows[4], Some(3));
+        assert_eq!(
+            rows[5], None,
+            "no fifth row: left out rather than drawn over"
+        );
+        for (i, a) in spans.iter().enumerate() {
+            for (j, b) in spans.iter().enumerate().skip(i + 1) {
+                if rows[i].is_some() && rows[i] == rows[j] {
+                    assert!(a.1 + 4 <= b.0 || b.1 + 4 <= a.0, "{a:?} {b:?}");
+                }
+            }
+        }
+    }
 }
