@@ -188,6 +188,7 @@ fn written_csv_reads_back_exactly() {
         sample_rate_source: Some(SampleRateSource::File),
         rpm: None,
         scalars: Vec::new(),
+        comments: Vec::new(),
     };
     let mut out = Vec::new();
     write_csv(&mut out, &rec).expect("write to memory");
@@ -211,7 +212,9 @@ fn csv_error(text: &str) -> (u64, String) {
 #[test]
 fn csv_errors_name_the_line() {
     assert_eq!(csv_error("t,a\n0,1\n0.001,x\n").0, 3);
-    let (line, reason) = csv_error("t,a\n0,1\n0.001,2\n0.003,3\n0.004,4\n");
+    // 4 decimals: a missing row (2 ms) stands out of a 1 ms step rounded to 0.1 ms (with
+    // 3 decimals it would be a 1.33 ms grid rounded to 1 ms, which reads the same)
+    let (line, reason) = csv_error("t,a\n0,1\n0.0010,2\n0.0030,3\n0.0040,4\n");
     assert_eq!(line, 4, "the missing row is before line 4: {reason}");
     assert!(reason.contains("time step"), "{reason}");
     let (line, _) = csv_error("t,a\n0,1\n0.001,2,9\n");

@@ -326,3 +326,52 @@ fn graph_replay_with_clock_runs_the_monitor_on_bag_time() {
         "a /diagnostics stamp neither 0 nor bag time: {diag:?}"
     );
 }
+
+#[test]
+fn monitor_json_stdout_holds_only_json_lines() {
+    require_netns();
+    let out_path = std::env::temp_dir().join(format!("monitor-json-{}.out", std::process::id()));
+    let stdout = std::fs::File::create(&out_path).expect("output file");
+    let monitor = std::process::Command::new(MONITOR)
+        .args([
+            "--json",
+            "--ros-args",
+            "--params-file",
+            "params/monitor.yaml",
+            "-r",
+            "__ns:=/test",
+        ])
+        .env("ROS_DOMAIN_ID", "67")
+        .env("ROS_DISTRO", "jazzy")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(stdout)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("bearing_monitor starts");
+    let _monitor = Node(monitor);
+    let _sim = spawn(
+        SIM,
+        67,
+        &[
+            "--duration-s",
+            "30",
+            "--ros-args",
+            "--params-file",
+            "params/sim.yaml",
+            "-r",
+            "__ns:=/test",
+        ],
+    );
+    let lines = watch(67, 8.0);
+    assert!(!severities(&lines).is_empty(), "no reports: {lines:?}");
+    drop(_monitor);
+    let text = std::fs::read_to_string(&out_path).expect("monitor output");
+    let _ = std::fs::remove_file(&out_path);
+    assert!(text.lines().count() >= 2, "{text}");
+    for line in text.lines() {
+        assert!(
+            serde_json::from_str::<serde_json::Value>(line).is_ok(),
+            "not a JSON line on --json stdout: {line:?}"
+        );
+    }
+}

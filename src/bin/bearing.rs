@@ -48,7 +48,7 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // One line with the whole context chain; no backtrace for a user's mistake.
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", cli::error_line::error_line(&e));
             std::process::ExitCode::FAILURE
         }
     }

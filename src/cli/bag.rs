@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 
 use crate::bearing::Catalog;
-use crate::io::read_recording;
+use crate::io::read_recording_at;
 use crate::model::Simulation;
 use crate::ros::bag::{Bag, BagInfo, BagWriter, OfferedQos};
 use crate::ros::messages::builtin_interfaces::Time;
@@ -48,10 +48,10 @@ pub struct WriteArgs {
     #[arg(long)]
     pub channel: Option<String>,
     /// Shaft speed [r/min] (overrides the file's; the simulator's speed).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
     /// Sample rate [Hz] (overrides the file's; the simulator's, default 25600).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fs: Option<f64>,
     /// Samples per VibrationBatch.
     #[arg(long, default_value_t = 1024)]
@@ -60,19 +60,19 @@ pub struct WriteArgs {
     #[arg(long)]
     pub frame_id: Option<String>,
     /// ShaftSpeed messages per second.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub speed_rate_hz: f64,
     /// Time of the first sample [s since the epoch] (default: now).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub start_s: Option<f64>,
     /// Simulated duration [s] (--sim).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub duration_s: f64,
     /// Simulated inner-race defect [um] (--sim; 0 healthy).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub defect_um: f64,
     /// Simulated radial load [N] (--sim).
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub load_n: f64,
     /// Noise seed (--sim).
     #[arg(long, default_value_t = 1)]
@@ -120,7 +120,8 @@ struct Source {
 }
 
 fn recording_source(path: &Path, args: &WriteArgs) -> Result<Source> {
-    let rec = read_recording(path).with_context(|| format!("reading {}", path.display()))?;
+    let rec =
+        read_recording_at(path, args.fs).with_context(|| format!("reading {}", path.display()))?;
     let channel = match rec.channel(args.channel.as_deref()) {
         Ok(c) => c,
         Err(e) if args.channel.is_none() => rec.channel(Some("DE")).map_err(|_| e)?,

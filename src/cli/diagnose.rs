@@ -5,7 +5,7 @@ use crate::bearing::{Bearing, Catalog};
 use crate::diagnosis::{
     self, AnalysisConfig, BandChoice, Diagnosis, Expectation, Fault, FaultFamily, Unit,
 };
-use crate::io::{read_recording, SampleRateSource};
+use crate::io::{read_recording_at, SampleRateSource};
 use crate::model::{defect_amplitude_curve_with, ModelConfig, ModelKind};
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -19,10 +19,10 @@ pub struct DiagnoseArgs {
     #[arg(long)]
     pub bearing: String,
     /// Shaft speed [r/min] (overrides the file's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
     /// Sample rate [Hz] (overrides the file's or the one implied by its name).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fs: Option<f64>,
     /// Channel: exact name or DE / FE / BA / gs. Default: the only one, else DE.
     #[arg(long)]
@@ -43,11 +43,11 @@ pub struct DiagnoseArgs {
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Radial bearing load for the model's amplitude-versus-defect curve [N].
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub load_n: f64,
     /// Calibration gain for this machine (from a known state): measured line amplitude x
     /// gain = the model's amplitude. Without it the equivalent defect size is relative.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub calibration_gain: Option<f64>,
     /// Do not run the defect model (no equivalent defect size).
     #[arg(long)]
@@ -81,12 +81,14 @@ pub struct Input {
     pub unit: Unit,
     pub shaft_hz: f64,
     pub channel: String,
+    /// The file's comment lines (shown: they may say what the signal is).
+    pub comments: Vec<String>,
 }
 
 /// Read the file and resolve channel, rate, unit and speed (errors name what is missing).
 pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
-    let rec =
-        read_recording(&args.file).with_context(|| format!("reading {}", args.file.display()))?;
+    let rec = read_recording_at(&args.file, args.fs)
+        .with_context(|| format!("reading {}", args.file.display()))?;
     let channel = match rec.channel(args.channel.as_deref()) {
         Ok(c) => c,
         Err(e) if args.channel.is_none() => rec.channel(Some("DE")).map_err(|_| e)?,
@@ -138,6 +140,7 @@ pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
         unit,
         shaft_hz: rpm / 60.0,
         channel: channel.name.clone(),
+        comments: rec.comments.clone(),
     })
 }
 
@@ -208,6 +211,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<()> {
         if let Some(obj) = v.as_object_mut() {
             obj.insert("file".into(), args.file.display().to_string().into());
             obj.insert("channel".into(), input.channel.clone().into());
+            obj.insert("file_comments".into(), input.comments.clone().into());
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -232,10 +236,24 @@ fn print_text(d: &Diagnosis, input: &Input) {
             .and_then(|v| v.as_str().map(str::to_string))
             .unwrap_or_default(),
     };
+    for note in &input.comments {
+        println!("file says: {note}");
+    }
     println!(
         "fault: {fault}  confidence {:.2}  ({})",
         d.confidence, d.reason
     );
+    if d.fault != Fault::None
+        && input
+            .comments
+            .iter()
+            .any(|c| c.starts_with(super::simulate::NOISE_FREE_NOTE))
+    {
+        println!(
+            "note: this file is noise-free model output (see above): a {fault} verdict on it \
+             is the model's physics, not a plant's fault"
+        );
+    }
     for p in &d.paths {
         println!(
             "  {:<18} band {:>6.0}-{:<6.0} Hz: {:?} ({:.2}) {}",
@@ -247,7 +265,10 @@ fn print_text(d: &Diagnosis, input: &Input) {
             p.verdict.reason
         );
     }
-    println!("families ({}):", d.primary_path);
+    println!(
+        "families searched on path {} (found in the envelope spectrum; the verdict is {fault}):",
+        d.primary_path
+    );
     for f in &d.families {
         println!(
             "  {:<10} expected {:8.2} Hz  found {:8.2} Hz  slip {:.4}  snr {:5.1} dB  harmonics {:?}{}",
@@ -257,13 +278,22 @@ fn print_text(d: &Diagnosis, input: &Input) {
             f.slip,
             f.snr_db,
             f.harmonics,
-            if f.detected { "  DETECTED" } else { "" }
+            family_status(f.detected, Fault::from(f.family) == d.fault, &fault)
         );
+    }
+    if let Some(a) = d.fault_line_amplitude_m_s2 {
+        println!("fault line amplitude: {a:.4e} m/s^2 (peak, in the acceleration)");
     }
     let l = &d.levels;
     println!(
-        "levels: a_rms {:.3} m/s^2, v_rms {:.3} mm/s (ISO zone {:?}), crest {:.2}, kurtosis {:.2}",
-        l.acceleration_rms_m_s2, l.velocity_rms_mm_s, l.iso_zone, l.crest_factor, l.kurtosis
+        "levels: a_rms {:.3} m/s^2, v_rms {:.3} mm/s ({:.0}-{:.0} Hz, ISO zone {:?}), crest {:.2}, kurtosis {:.2}",
+        l.acceleration_rms_m_s2,
+        l.velocity_rms_mm_s,
+        crate::dsp::ISO_VELOCITY_BAND_HZ.0,
+        crate::dsp::ISO_VELOCITY_BAND_HZ.1.min(d.fs_hz / 2.0),
+        l.iso_zone,
+        l.crest_factor,
+        l.kurtosis
     );
     let s = &d.severity;
     println!(
@@ -278,4 +308,15 @@ fn print_text(d: &Diagnosis, input: &Input) {
             "relative"
         }
     );
+    println!("  why: {}", s.why);
+}
+
+/// A family's mark in the text output: detected and the verdict, or detected but not
+/// retained by it.
+pub fn family_status(detected: bool, is_verdict: bool, verdict: &str) -> String {
+    match (detected, is_verdict) {
+        (true, true) => "  DETECTED: the verdict".to_string(),
+        (true, false) => format!("  detected, not retained (the verdict is {verdict})"),
+        (false, _) => String::new(),
+    }
 }

@@ -10,7 +10,7 @@ pub struct FaultsArgs {
     #[arg(long)]
     pub bearing: String,
     /// Shaft speed [r/min].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: f64,
     /// Print one JSON object instead of a table.
     #[arg(long)]

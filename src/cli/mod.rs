@@ -3,6 +3,7 @@
 pub mod bag;
 pub mod diagnose;
 pub mod diagnose_plot;
+pub mod error_line;
 pub mod faults;
 pub mod plot;
 pub mod replay;

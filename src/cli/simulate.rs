@@ -37,22 +37,22 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub bearing: String,
     /// Shaft speed [r/min].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: f64,
     /// Radial load [N].
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub load_n: f64,
     /// Inner-race defect amplitude Ra [um]; 0 for a healthy bearing.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub defect_um: f64,
     /// Number of waves of the defect (default from params/model.yaml).
     #[arg(long)]
     pub waves: Option<u32>,
     /// Recorded duration after the transient [s].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
     /// Output sample rate [Hz].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fs: Option<f64>,
     #[arg(long, value_enum, default_value_t = ModelArg::Full)]
     pub model: ModelArg,
@@ -60,17 +60,17 @@ pub struct SimulateArgs {
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorArg>,
     /// RK4 step [s] (default 2e-6).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub step_s: Option<f64>,
     /// Relative tolerance of an adaptive method; the position tolerance is scaled with it.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rtol: Option<f64>,
     /// Position tolerance of an adaptive method [m] (velocities scale with it; overrides
     /// the scaling by --rtol).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub atol_m: Option<f64>,
     /// Longest step of an adaptive method [s].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub max_step_s: Option<f64>,
     /// Add the housing (pedestal + resonator) and report its sensor signal.
     #[arg(long)]
@@ -201,18 +201,26 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         args.harmonics,
         args.sidebands,
     )?;
-    let band = |hz: f64| refine_peak(signal, fs, 0.99 * hz, (1.01 * hz).min(fs / 2.0));
+    let band = |hz: f64| refine_peak(signal, fs, 0.99 * hz, 1.01 * hz);
     let bpfo = band(f.bpfo_hz)?;
     if let Some(path) = &args.csv {
-        write_csv(path, &response)?;
+        let note = csv_note(args.defect_um, config.housing.is_some());
+        write_csv(path, &response, &note)?;
     }
     if let Some(path) = &args.plot {
         let title = format!(
-            "{} {} r/min, {} N, Ra {} um ({:?} model)",
+            "{} {} r/min, {} N, defect {} um ({:?} model)",
             bearing.id, args.rpm, args.load_n, args.defect_um, args.model
         );
         let resonance_hz = config.housing.map(|h| h.resonator_frequency_hz);
-        plot(path, &title, &response, &lines, f.bpfo_hz, resonance_hz)?;
+        plot(
+            path,
+            &title,
+            &response,
+            &lines,
+            (f.bpfo_hz, bpfo.hz),
+            resonance_hz,
+        )?;
     }
     let stats = response.stats;
     if args.json {
@@ -246,19 +254,23 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             .context("writing the JSON to stdout")?;
     } else {
         println!(
-            "{} at {} r/min, {} N, Ra = {} um: BPFI {:.3} Hz, f_r {:.3} Hz",
+            "{} at {} r/min, {} N, defect {} um: BPFI {:.3} Hz, f_r {:.3} Hz",
             bearing.id, args.rpm, args.load_n, args.defect_um, f.bpfi_hz, f.shaft_hz
         );
+        println!("  line           expected          read at          amplitude (m/s^2, peak)");
         for l in &lines {
             println!(
-                "  {:<14} {:9.3} Hz  (read {:9.3} Hz)  {:.4e}",
+                "  {:<14} {:9.3} Hz  (read {:9.3} Hz)  {:.4e} m/s^2",
                 l.name, l.hz, l.measured_hz, l.amplitude
             );
         }
         println!(
-            "  BPFO           {:9.3} Hz  {:.4e}",
-            f.bpfo_hz, bpfo.amplitude
+            "  BPFO           {:9.3} Hz  (read {:9.3} Hz)  {:.4e} m/s^2",
+            f.bpfo_hz, bpfo.hz, bpfo.amplitude
         );
+        if args.csv.is_some() {
+            println!("  {}", csv_note(args.defect_um, config.housing.is_some()));
+        }
         println!(
             "  {} steps ({} rejected), {} rhs calls, {:.3} s wall ({:.1} x real time), {:.3} s CPU ({:.1} x)",
             stats.steps,
@@ -273,9 +285,35 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_csv(path: &Path, r: &Response) -> Result<()> {
-    let mut w =
-        csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+/// What the CSV holds, for its first line and the text output: noise-free model output,
+/// where even a healthy bearing vibrates at the ball-pass rate (varying compliance).
+pub fn csv_note(defect_um: f64, housing: bool) -> String {
+    let what = if housing {
+        "inner race and housing sensor"
+    } else {
+        "inner race"
+    };
+    let health = if defect_um > 0.0 {
+        format!("inner-race defect {defect_um} um")
+    } else {
+        "healthy bearing".to_string()
+    };
+    format!(
+        "{NOISE_FREE_NOTE} ({health}; {what} accelerations): the balls passing the load \
+         zone make even a healthy bearing vibrate at BPFO and its harmonics (varying \
+         compliance), which a diagnosis of these columns reads as outer race; add sensor \
+         noise, or use bearing_sim, for a plant-like signal"
+    )
+}
+
+/// Start of the note `bearing simulate --csv` writes as the CSV's first (comment) line.
+pub const NOISE_FREE_NOTE: &str = "bearing simulate: noise-free model output";
+
+fn write_csv(path: &Path, r: &Response, note: &str) -> Result<()> {
+    let mut file =
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    writeln!(file, "# {note}").with_context(|| format!("writing {}", path.display()))?;
+    let mut w = csv::Writer::from_writer(file);
     let s = &r.signals;
     let housing = !s.sensor_accel_m_s2.is_empty();
     if s.inner_force_n.len() != s.len() {
@@ -316,34 +354,26 @@ fn plot(
     title: &str,
     r: &Response,
     lines: &[crate::model::ExpectedLine],
-    bpfo_hz: f64,
+    (bpfo_hz, bpfo_read_hz): (f64, f64),
     resonance_hz: Option<f64>,
 ) -> Result<()> {
     let signal = r.signals.measured();
     let spectrum = amplitude_spectrum(signal, r.sample_rate_hz, Window::Hann)?;
+    // found (red, named, on the peak read near each line) and expected (grey, where the
+    // kinematics put it): the two differ by the slip and the bin spacing
     let mut markers: Vec<Marker> = lines
         .iter()
-        .map(|l| Marker {
-            label: l.name.clone(),
-            hz: l.hz,
-        })
+        .map(|l| Marker::found(l.name.clone(), l.measured_hz))
+        .chain(lines.iter().map(|l| Marker::expected("", l.hz)))
         .collect();
-    markers.push(Marker {
-        label: "BPFO".into(),
-        hz: bpfo_hz,
-    });
+    markers.push(Marker::found("BPFO", bpfo_read_hz));
+    markers.push(Marker::expected("", bpfo_hz));
     let f = r.frequencies;
     let harmonic_markers: Vec<Marker> = match resonance_hz {
-        // A wide band with the housing: 20 harmonics would be one red smear.
-        Some(hz) => vec![Marker {
-            label: "housing resonance".into(),
-            hz,
-        }],
+        // A wide band with the housing: 20 harmonics would be one smear.
+        Some(hz) => vec![Marker::expected("housing resonance", hz)],
         None => (1..=20)
-            .map(|k| Marker {
-                label: format!("{k}xBPFI"),
-                hz: f64::from(k) * f.bpfi_hz,
-            })
+            .map(|k| Marker::expected(format!("{k}"), f64::from(k) * f.bpfi_hz))
             .collect(),
     };
     let sensor = !r.signals.sensor_accel_m_s2.is_empty();
@@ -354,15 +384,18 @@ fn plot(
         (25.0 * f.bpfi_hz).min(0.5 * r.sample_rate_hz).max(100.0)
     };
     let y_label = if sensor {
-        "housing sensor a [m/s^2]"
+        "housing sensor a, peak [m/s^2]"
     } else {
-        "inner race a_y [m/s^2]"
+        "inner race a_y, peak [m/s^2]"
     };
     spectrum_panels(
         path,
         &[
             SpectrumPanel {
-                title: format!("{title}: spectrum up to {:.0} Hz", 3.5 * f.bpfi_hz),
+                title: format!(
+                    "{title}: spectrum up to {:.0} Hz (red: peaks read; grey dashed: kinematic lines)",
+                    3.5 * f.bpfi_hz
+                ),
                 y_label: y_label.into(),
                 spectrum: &spectrum,
                 markers: &markers,
@@ -370,8 +403,11 @@ fn plot(
                 decibels: false,
             },
             SpectrumPanel {
-                title: format!("{title}: wide band (dB re 1 m/s^2)"),
-                y_label: "dB".into(),
+                title: match resonance_hz {
+                    Some(_) => format!("{title}: wide band"),
+                    None => format!("{title}: wide band, grey dashed k = k x BPFI"),
+                },
+                y_label: "peak, dB re 1 m/s^2".into(),
                 spectrum: &spectrum,
                 markers: &harmonic_markers,
                 max_hz: wide,

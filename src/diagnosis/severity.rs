@@ -111,6 +111,12 @@ pub struct Severity {
     pub calibrated: bool,
     /// The rule, in words, for readers of the JSON.
     pub rule: String,
+    /// The ISO part of the index (the velocity's position on the ISO scale).
+    pub iso_part: f64,
+    /// The fault part of the index (None: no fault diagnosed).
+    pub fault_part: Option<f64>,
+    /// Why the level is what it is: which part drives the index, in words.
+    pub why: String,
 }
 
 /// Inputs of [`severity`].
@@ -144,11 +150,39 @@ pub fn severity(input: &SeverityInput) -> Severity {
         .unwrap_or(0.0)
         .max(input.iso_index)
         .clamp(0.0, 1.0);
+    let level = level_of(index);
+    let iso = format!(
+        "ISO part {:.2} ({:?} alone)",
+        input.iso_index,
+        level_of(input.iso_index)
+    );
+    let why = match fault_part {
+        Some(f) if f >= input.iso_index => {
+            let evidence = if calibrated {
+                format!(
+                    "calibrated equivalent defect {:.0} um of {:.0} um",
+                    defect_m.unwrap_or(0.0) * 1e6,
+                    input.error_defect_m * 1e6
+                )
+            } else {
+                format!(
+                    "fault line {:.1} dB over its threshold; {FULL_SCALE_EXCESS_DB} dB is full scale",
+                    input.fault_excess_db
+                )
+            };
+            format!("{level:?} from the fault part {f:.2} ({evidence}); {iso}")
+        }
+        Some(f) => format!("{level:?} from the {iso}, above the fault part {f:.2}"),
+        None => format!("{level:?} from the {iso}; no fault diagnosed"),
+    };
     Severity {
         index,
-        level: level_of(index),
+        level,
         equivalent_defect_um: defect_m.map(|d| d * 1e6),
         calibrated,
+        iso_part: input.iso_index,
+        fault_part,
+        why,
         rule: format!(
             "index = max(ISO position [A 0-0.25, B -0.5, C -0.75, D -1], fault part 0.5 + 0.5 x \
              min(1, calibrated defect / error defect, or line excess over threshold / {FULL_SCALE_EXCESS_DB} dB)); \
@@ -220,5 +254,42 @@ mod tests {
             error_defect_m: 5e-4,
         });
         assert!(s.calibrated && s.level == Level::Error, "{s:?}");
+    }
+
+    #[test]
+    fn the_level_says_which_part_drives_it() {
+        let fault = severity(&SeverityInput {
+            iso_index: 0.1,
+            fault_amplitude: Some(2.0),
+            fault_excess_db: 25.0,
+            curve: None,
+            calibration_gain: None,
+            error_defect_m: 5e-4,
+        });
+        assert_eq!(fault.level, Level::Error);
+        assert!(
+            fault.why.starts_with("Error from the fault part 1.00"),
+            "{}",
+            fault.why
+        );
+        assert!(
+            fault.why.contains("ISO part 0.10 (Ok alone)"),
+            "{}",
+            fault.why
+        );
+        let iso = severity(&SeverityInput {
+            iso_index: 0.8,
+            fault_amplitude: None,
+            fault_excess_db: 0.0,
+            curve: None,
+            calibration_gain: None,
+            error_defect_m: 5e-4,
+        });
+        assert!(
+            iso.why.starts_with("Error from the ISO part 0.80"),
+            "{}",
+            iso.why
+        );
+        assert_eq!(iso.fault_part, None);
     }
 }

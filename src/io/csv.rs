@@ -2,8 +2,10 @@
 //!
 //! - An optional time column named `t`, `time` or `time_s` (any case) gives the sample
 //!   rate: 1 / mean spacing, after checking that every step is within
-//!   [`UNIFORM_SPACING_TOLERANCE`] of the median step (a missing or repeated row is an
-//!   error naming its line).
+//!   [`UNIFORM_SPACING_TOLERANCE`] of the median step plus the column's rounding (times
+//!   written with 6 decimals: a step may be off by 1 us), so that a
+//!   missing or repeated row is an error naming its line. A rate given by the caller
+//!   ([`read_csv_bytes_at`]) replaces the column's.
 //! - A unit in brackets after a name sets the channel unit: `accel [g]`, `a_x (m/s^2)`.
 //! - A UTF-8 byte-order mark (spreadsheet exports) is ignored. The delimiter is `,`.
 //! - Lines starting with `#` are comments; fields are trimmed; every value must parse as
@@ -23,6 +25,16 @@ const TIME_COLUMNS: [&str; 4] = ["t", "t_s", "time", "time_s"];
 
 /// Reads a CSV file held in memory; `source` names it in errors and the result.
 pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadError> {
+    read_csv_bytes_at(bytes, source, None)
+}
+
+/// [`read_csv_bytes`] at a known sample rate `fs_hz` (the user's `--fs`): the time
+/// column, if any, is then left out and not checked.
+pub fn read_csv_bytes_at(
+    bytes: &[u8],
+    source: &Path,
+    fs_hz: Option<f64>,
+) -> Result<Recording, ReadError> {
     let fail = |line: u64, reason: String| ReadError::Csv {
         path: source.to_path_buf(),
         line,
@@ -47,6 +59,7 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
 
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
     let mut lines: Vec<u64> = Vec::new();
+    let mut time_decimals: i32 = 0;
     let mut record = StringRecord::new();
     loop {
         match reader.read_record(&mut record) {
@@ -55,6 +68,9 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
             Err(e) => return Err(fail(error_line(&e), e.to_string())),
         }
         let line = record.position().map_or(0, |p| p.line());
+        if let Some(field) = time_column.and_then(|k| record.get(k)) {
+            time_decimals = time_decimals.max(decimals(field));
+        }
         for ((field, column), (name, _)) in record.iter().zip(values.iter_mut()).zip(&columns) {
             let v: f64 = field
                 .parse()
@@ -67,9 +83,13 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         return Err(fail(1, "no data rows after the header".to_string()));
     }
 
-    let sample_rate_hz = match time_column.and_then(|k| values.get(k)) {
-        Some(times) => Some(rate_from_times(times, &lines).map_err(|(line, r)| fail(line, r))?),
-        None => None,
+    let resolution_s = 10f64.powi(-time_decimals.clamp(-20, 20));
+    let sample_rate_hz = match (fs_hz, time_column.and_then(|k| values.get(k))) {
+        (Some(fs), _) => Some(fs),
+        (None, Some(times)) => {
+            Some(rate_from_times(times, &lines, resolution_s).map_err(|(line, r)| fail(line, r))?)
+        }
+        (None, None) => None,
     };
     let channels = columns
         .into_iter()
@@ -86,10 +106,43 @@ pub fn read_csv_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         source: source.to_path_buf(),
         channels,
         sample_rate_hz,
-        sample_rate_source: sample_rate_hz.map(|_| SampleRateSource::File),
+        sample_rate_source: match fs_hz {
+            Some(_) => Some(SampleRateSource::Caller),
+            None => sample_rate_hz.map(|_| SampleRateSource::File),
+        },
         rpm: None,
         scalars: Vec::new(),
+        comments: comment_lines(bytes),
     })
+}
+
+/// The text of the `#` lines (at most 16, 500 characters each).
+fn comment_lines(bytes: &[u8]) -> Vec<String> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    bytes
+        .split(|&b| b == b'\n')
+        .filter_map(|l| l.strip_prefix(b"#"))
+        .map(|l| {
+            String::from_utf8_lossy(l)
+                .trim()
+                .chars()
+                .take(500)
+                .collect()
+        })
+        .take(16)
+        .collect()
+}
+
+/// Decimal places a number is written with (`0.000083` 6, `8.3e-5` 5, `12` 0).
+fn decimals(field: &str) -> i32 {
+    let (mantissa, exponent) = match field.find(['e', 'E']) {
+        Some(i) => (&field[..i], field[i + 1..].parse::<i32>().unwrap_or(0)),
+        None => (field, 0),
+    };
+    let places = mantissa
+        .split_once('.')
+        .map_or(0, |(_, f)| f.len().min(40) as i32);
+    places - exponent.clamp(-40, 40)
 }
 
 fn error_line(e: &::csv::Error) -> u64 {
@@ -117,11 +170,14 @@ fn split_unit(header: &str) -> (String, Option<Unit>) {
     (header.to_string(), None)
 }
 
-/// Sample rate from a time column; errors carry the line of the offending row.
+/// Sample rate from a time column written to `resolution_s`; errors carry the line of
+/// the offending row.
 ///
-/// Each step is compared with the median step (robust to the very rows it must find);
-/// the rate is 1 / mean step.
-fn rate_from_times(times: &[f64], lines: &[u64]) -> Result<f64, (u64, String)> {
+/// Each step is compared with the median step (robust to the very rows it must find):
+/// allowed are [`UNIFORM_SPACING_TOLERANCE`] of it plus the resolution (a step between
+/// two rounded times, like the median, is within the resolution of the true step, and
+/// rounding makes only the two neighbouring values); the rate is 1 / mean step.
+fn rate_from_times(times: &[f64], lines: &[u64], resolution_s: f64) -> Result<f64, (u64, String)> {
     let line_of = |i: usize| lines.get(i).copied().unwrap_or(0);
     if let Some(i) = times.iter().position(|t| !t.is_finite()) {
         return Err((line_of(i), "time is not finite".to_string()));
@@ -145,15 +201,16 @@ fn rate_from_times(times: &[f64], lines: &[u64]) -> Result<f64, (u64, String)> {
     if !median.is_finite() || median <= 0.0 {
         return Err((line_of(1), "time does not increase".to_string()));
     }
+    let allowed = UNIFORM_SPACING_TOLERANCE * median + resolution_s;
     for (i, step) in steps.iter().enumerate() {
-        let deviation = (step - median).abs() / median;
-        if deviation > UNIFORM_SPACING_TOLERANCE {
+        if (step - median).abs() > allowed {
             return Err((
                 line_of(i + 1),
                 format!(
                     "time step {step} s differs from the median step {median} s by {:.1} % \
-                     (non-uniform sampling, or a missing/repeated row)",
-                    deviation * 100.0
+                     (more than 1 % plus the column's rounding to {resolution_s} s: \
+                     non-uniform sampling, or a missing/repeated row; --fs overrides the column)",
+                    (step - median).abs() / median * 100.0
                 ),
             ));
         }

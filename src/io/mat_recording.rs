@@ -54,6 +54,7 @@ pub fn read_mat_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         sample_rate_source,
         rpm,
         scalars: found.scalars,
+        comments: Vec::new(),
     })
 }
 

@@ -26,4 +26,6 @@ pub mod wav;
 
 pub use error::{ChannelError, ReadError};
 pub use mat_recording::read_mat_bytes;
-pub use recording::{read_recording, Channel, Recording, SampleRateSource, Unit, MAX_FILE_BYTES};
+pub use recording::{
+    read_recording, read_recording_at, Channel, Recording, SampleRateSource, Unit, MAX_FILE_BYTES,
+};

@@ -29,6 +29,8 @@ pub enum SampleRateSource {
     /// Inferred from a CWRU file name (`12k_*` 12 kHz, `48k_*` and `normal_*` 48 kHz):
     /// CWRU .mat files do not store their rate, so a caller should let `--fs` override it.
     FileName,
+    /// Given by the caller (`--fs`), replacing what the file says.
+    Caller,
 }
 
 /// A recording: every signal found in the file plus the metadata the file carries.
@@ -45,6 +47,9 @@ pub struct Recording {
     /// Every numeric scalar (or numeric text) of a .mat file by dotted path
     /// (`X105RPM`, `bearing.sr`, `bearing.load`).
     pub scalars: Vec<(String, f64)>,
+    /// The file's comment lines without the marker (CSV `#` lines), e.g. the note of
+    /// `bearing simulate --csv` that its columns are noise-free model output.
+    pub comments: Vec<String>,
 }
 
 impl Recording {
@@ -115,6 +120,15 @@ fn abbreviates(short: &str, full: &str) -> bool {
 
 /// Reads a recording, choosing the reader by extension: `.mat` (MATLAB v5), `.wav`, `.csv`.
 pub fn read_recording(path: impl AsRef<Path>) -> Result<Recording, ReadError> {
+    read_recording_at(path, None)
+}
+
+/// [`read_recording`] at a sample rate the caller knows (`--fs`): it replaces the
+/// file's, and a CSV time column is then not read for a rate (nor checked).
+pub fn read_recording_at(
+    path: impl AsRef<Path>,
+    fs_hz: Option<f64>,
+) -> Result<Recording, ReadError> {
     let path = path.as_ref();
     let extension = path
         .extension()
@@ -144,5 +158,13 @@ pub fn read_recording(path: impl AsRef<Path>) -> Result<Recording, ReadError> {
         });
     }
     let bytes = std::fs::read(path).map_err(io_error)?;
-    reader(&bytes, path)
+    if extension == "csv" {
+        return super::csv::read_csv_bytes_at(&bytes, path, fs_hz);
+    }
+    let mut recording = reader(&bytes, path)?;
+    if let Some(fs) = fs_hz {
+        recording.sample_rate_hz = Some(fs);
+        recording.sample_rate_source = Some(SampleRateSource::Caller);
+    }
+    Ok(recording)
 }

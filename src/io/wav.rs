@@ -61,6 +61,7 @@ pub fn read_wav_bytes(bytes: &[u8], source: &Path) -> Result<Recording, ReadErro
         sample_rate_source: Some(SampleRateSource::File),
         rpm: None,
         scalars: Vec::new(),
+        comments: Vec::new(),
     })
 }
 

@@ -40,13 +40,18 @@ pub fn subscription<M: RosMessage + 'static>(
         .with_context(|| format!("subscription to {name}"))
 }
 
-/// Prints `ready node=<fully qualified name> domain=<id>` and `extra` (`key=value ...`)
-/// on stdout: the line launch scripts and tests wait for.
+/// Prints [`ready_line`] on stdout: the line launch scripts and tests wait for.
 pub fn announce_ready(node: &Node, extra: &str) {
+    println!("{}", ready_line(node, extra));
+}
+
+/// `ready node=<fully qualified name> domain=<id>` and `extra` (`key=value ...`); a node
+/// whose stdout holds JSON lines (`--json`) prints it on stderr.
+pub fn ready_line(node: &Node, extra: &str) -> String {
     let sep = if extra.is_empty() { "" } else { " " };
-    println!(
+    format!(
         "ready node={} domain={}{sep}{extra}",
         node.fully_qualified_name(),
         node.domain_id()
-    );
+    )
 }

@@ -22,8 +22,9 @@ pub enum NodeSetupError {
     DomainId(String),
     /// The process is not in a private network namespace and the user did not opt out.
     #[error(
-        "refusing to open a DDS participant outside a private network namespace: run through \
-         launch-scripts/netns-run.sh, or set BEARING_NO_NETNS=1 to use the real network"
+        "refusing to open a DDS participant outside a private network namespace: run it through \
+         launch-scripts/netns-run.sh [--name NAME] (loopback only), or set BEARING_NO_NETNS=1 to \
+         use the machine's network (the ROS launch files in launch-scripts/ set it)"
     )]
     NotIsolated,
     /// A parameter file could not be used.
@@ -288,7 +289,7 @@ pub fn run_executable<C: clap::Parser>(
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", crate::cli::error_line::error_line(&e));
             std::process::ExitCode::FAILURE
         }
     }
@@ -324,6 +325,14 @@ pub fn catalog_bearing(id: &str) -> Result<(), String> {
 mod tests {
     use super::*;
     use crate::ros::args::parse_ros_args;
+
+    #[test]
+    fn the_refusal_names_both_ways_out() {
+        let text = NodeSetupError::NotIsolated.to_string();
+        assert!(text.contains("launch-scripts/netns-run.sh"), "{text}");
+        assert!(text.contains(&format!("{NO_NETNS_ENV}=1")), "{text}");
+        assert!(text.contains("launch files"), "{text}");
+    }
 
     fn positive_rate(name: &str, value: &ParameterValue) -> Result<(), String> {
         match (name, value) {

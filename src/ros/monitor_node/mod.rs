@@ -22,7 +22,7 @@ use ros2_client::{Node, ParameterValue, Subscription};
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
-use crate::ros::endpoints::{announce_ready, publisher, subscription};
+use crate::ros::endpoints::{announce_ready, publisher, ready_line, subscription};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::rosgraph_msgs::Clock;
@@ -238,7 +238,12 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
         });
     }
 
-    announce_ready(&node, "");
+    if json {
+        // stdout holds only JSON lines
+        eprintln!("{}", ready_line(&node, ""));
+    } else {
+        announce_ready(&node, "");
+    }
     let node_name = setup.name.clone();
     let diagnostics_loop = async {
         loop {
