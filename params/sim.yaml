@@ -6,8 +6,8 @@
     bearing: "SKF-6205"          # catalog id (params/bearings.yaml); start-up only
     rpm: 1797.0                  # shaft speed [r/min], 0..20000; first level of the profile
     rpm_end: 900.0               # end of the ramp / second step level [r/min], 0..20000
-    profile: "constant"          # speed profile: constant | ramp (rpm -> rpm_end over profile_period_s) | steps (alternate every profile_period_s)
-    profile_period_s: 10.0       # ramp duration or step length [s], 0.01..1e6
+    profile: "constant"          # speed profile: constant | ramp (rpm -> rpm_end over profile_period_s) | steps (alternate every profile_period_s) | run_up_coast_down (rpm -> rpm_end -> rpm, each leg profile_period_s, repeating); the model's shaft angle is the integral of the speed (5 ms chunks)
+    profile_period_s: 10.0       # ramp duration, step length or run-up leg [s], 0.01..1e6
     load_n: 50.0                 # radial load [N], 1e-3..1e6
     defect_um: 5.0               # inner-race defect amplitude Ra at t = 0 [um], 0..500; 0 = healthy
     defect_growth_um_per_s: 0.0  # defect growth [um/s], 0..100; 0 = fixed size
@@ -18,3 +18,4 @@
     housing: true                # housing pedestal + 4 kHz resonance (sensor signal); start-up only
     frame_id: "de_accel"         # header.frame_id of the vibration batches (the sensor)
     speed_rate_hz: 10.0          # ShaftSpeed publishing rate [Hz], 0.1..1000
+    tacho_pulses_per_rev: 1      # TachometerPulses on `tacho` (one message per batch, pulses at the model's shaft angle k / N), 0..1024; 0 = no tachometer

@@ -15,6 +15,7 @@ set(BEARING_MESSAGES
   ShaftSpeed
   FaultSeverity
   DiagnosticSpectrum
+  TachometerPulses
 )
 set(BEARING_INTERFACE_FILES "")
 foreach(_msg ${BEARING_MESSAGES})

@@ -21,6 +21,10 @@ pub struct DiagnoseArgs {
     /// Shaft speed [r/min] (overrides the file's).
     #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
+    /// Estimate the shaft speed from the vibration, searched +-15 % around this nameplate
+    /// speed [r/min], and diagnose at the estimate (for files without a usable speed).
+    #[arg(long, value_name = "NOMINAL_RPM", conflicts_with = "rpm")]
+    pub speed_estimate: Option<f64>,
     /// Sample rate [Hz] (overrides the file's or the one implied by its name).
     #[arg(long, allow_negative_numbers = true)]
     pub fs: Option<f64>,
@@ -83,6 +87,8 @@ pub struct Input {
     pub channel: String,
     /// The file's comment lines (shown: they may say what the signal is).
     pub comments: Vec<String>,
+    /// The speed estimated from the vibration (`--speed-estimate`).
+    pub speed_estimate: Option<super::speed_estimate::CliSpeedEstimate>,
 }
 
 /// Read the file and resolve channel, rate, unit and speed (errors name what is missing).
@@ -110,7 +116,17 @@ pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
     if !(fs.is_finite() && fs > 0.0) {
         bail!("sample rate must be a finite rate > 0 Hz, got {fs}");
     }
-    let rpm = match (args.rpm, rec.rpm) {
+    let speed_estimate = match args.speed_estimate {
+        Some(nominal) => Some(super::speed_estimate::estimate(
+            &channel.samples,
+            fs,
+            nominal,
+            rec.rpm,
+            &config_of(args),
+        )?),
+        None => None,
+    };
+    let rpm = match (speed_estimate.as_ref().map(|e| e.rpm).or(args.rpm), rec.rpm) {
         (Some(r), _) => r,
         (None, Some(r)) => r,
         (None, None) => bail!(
@@ -141,6 +157,7 @@ pub fn load_input(args: &DiagnoseArgs) -> Result<Input> {
         shaft_hz: rpm / 60.0,
         channel: channel.name.clone(),
         comments: rec.comments.clone(),
+        speed_estimate,
     })
 }
 
@@ -212,9 +229,15 @@ pub fn run(args: &DiagnoseArgs) -> Result<()> {
             obj.insert("file".into(), args.file.display().to_string().into());
             obj.insert("channel".into(), input.channel.clone().into());
             obj.insert("file_comments".into(), input.comments.clone().into());
+            if let Some(e) = &input.speed_estimate {
+                obj.insert("speed_estimate".into(), serde_json::to_value(e)?);
+            }
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        if let Some(e) = &input.speed_estimate {
+            println!("{}", super::speed_estimate::describe(e));
+        }
         print_text(&d, &input);
     }
     Ok(())

@@ -8,3 +8,4 @@ pub mod faults;
 pub mod plot;
 pub mod replay;
 pub mod simulate;
+pub mod speed_estimate;

@@ -43,6 +43,7 @@ pub mod evidence;
 pub mod families;
 pub mod levels;
 pub mod lookalikes;
+pub mod orders;
 pub mod search;
 pub mod severity;
 
@@ -56,6 +57,7 @@ pub use config::{AnalysisConfig, BandChoice, MachineGroup, Support, Unit};
 pub use decision::Fault;
 pub use families::FaultFamily;
 pub use levels::{IsoZone, OverallLevels};
+pub use orders::{analyze_order_tracked, needs_order_tracking};
 pub use report::{Diagnosis, Expectation, FamilyReport, PathReport};
 pub use severity::{DefectCurve, Level, Severity};
 
@@ -94,4 +96,6 @@ pub enum DiagnosisError {
     },
     #[error(transparent)]
     Dsp(#[from] crate::dsp::DspError),
+    #[error(transparent)]
+    OrderTracking(#[from] crate::dsp::order_tracking::OrderTrackingError),
 }

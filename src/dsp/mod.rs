@@ -10,8 +10,10 @@ pub mod filter;
 pub mod floor;
 pub mod kurtogram;
 pub mod levels;
+pub mod order_tracking;
 pub mod peaks;
 pub mod spectrum;
+pub mod speed_estimate;
 pub mod synthetic;
 pub mod welch;
 

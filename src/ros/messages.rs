@@ -25,7 +25,9 @@ pub trait RosMessage: ros2_client::Message {
 
 include!(concat!(env!("OUT_DIR"), "/ros_messages.rs"));
 
-pub use bearing_monitor_msgs::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch};
+pub use bearing_monitor_msgs::{
+    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+};
 
 impl builtin_interfaces::Time {
     /// The time `nanos` nanoseconds after the epoch (negative before it), as ROS splits

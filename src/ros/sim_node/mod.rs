@@ -1,10 +1,13 @@
 //! The `bearing_sim` node: runs `model::Simulation` (reduced model + housing resonance +
 //! sensor noise by default) block by block and publishes `vibration` (VibrationBatch,
-//! sensor-data QoS) and `shaft_speed` (ShaftSpeed) paced in real time: a batch leaves
-//! when the wall clock reaches the time of its last sample, never in bursts.
+//! sensor-data QoS), `shaft_speed` (ShaftSpeed) and `tacho` (TachometerPulses, one per
+//! batch, when `tacho_pulses_per_rev` > 0) paced in real time: a batch leaves when the
+//! wall clock reaches the time of its last sample, never in bursts. The speed follows the
+//! profile within a batch ([`shaft`]: 5 ms chunks), so the shaft angle is its integral.
 
 pub mod params;
 pub mod profile;
+pub mod shaft;
 
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -18,7 +21,7 @@ use crate::ros::args::RosArgs;
 use crate::ros::endpoints::{announce_ready, publisher};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 
@@ -62,6 +65,9 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         publisher::<VibrationBatch>(&mut node, &setup, ros, "vibration", &qos::sensor_data())?;
     let speed =
         publisher::<ShaftSpeed>(&mut node, &setup, ros, "shaft_speed", &qos::sensor_data())?;
+    let tacho =
+        publisher::<TachometerPulses>(&mut node, &setup, ros, "tacho", &qos::sensor_data())?;
+    let mut shaft = shaft::SimulatedShaft::new(start.tacho_pulses_per_rev);
     let executor = smol::LocalExecutor::new();
     executor.spawn(node.spinner()?.spin()).detach();
     announce_ready(&node, "");
@@ -72,7 +78,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         let t0_ns = Time::from(node.time_now()).to_nanos();
         let wall0 = Instant::now();
         let (mut t_sim, mut gen_s, mut batches) = (0.0_f64, 0.0_f64, 0_u64);
-        let (mut rpm_now, mut defect_now) = (start.rpm, start.defect_um);
+        let mut defect_now = start.defect_um;
         let mut next_speed_s = 0.0;
         let mut next_report_s = 5.0;
         loop {
@@ -80,13 +86,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                 .lock()
                 .map(|s| s.clone())
                 .map_err(|_| anyhow::anyhow!("settings lock poisoned"))?;
-            let rpm = s
-                .profile
-                .rpm_at(t_sim, s.rpm, s.rpm_end, s.profile_period_s);
-            if rpm != rpm_now {
-                sim.set_speed_rpm(rpm)?;
-                rpm_now = rpm;
-            }
+            let rpm_at = |t: f64| s.profile.rpm_at(t, s.rpm, s.rpm_end, s.profile_period_s);
             sim.set_radial_load_n(s.load_n).ok();
             let defect = defect_um_at(t_sim, s.defect_um, s.defect_growth_um_per_s);
             if (defect - defect_now).abs() > 0.01 * defect_now.max(1e-3) {
@@ -96,9 +96,15 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             }
             let n = s.batch_size;
             let t_gen = Instant::now();
-            let signals = sim.advance(n)?;
+            shaft.pulses_per_rev = s.tacho_pulses_per_rev;
+            let (signals, pulses) = shaft.advance(&mut sim, n, rpm_at)?;
             gen_s += t_gen.elapsed().as_secs_f64();
             let stamp = Time::from_nanos(t0_ns + (t_sim * 1e9) as i64);
+            let pulses = TachometerPulses {
+                header: Header::new(stamp.clone(), "shaft"),
+                pulses_per_revolution: s.tacho_pulses_per_rev,
+                pulse_times_s: pulses.iter().map(|p| p - t_sim).collect(),
+            };
             let batch = VibrationBatch {
                 header: Header::new(stamp, &s.frame_id),
                 sample_rate: fs,
@@ -114,6 +120,12 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             if let Err(e) = vibration.publish(batch) {
                 eprintln!("warning: VibrationBatch not sent: {e:?}");
             }
+            if s.tacho_pulses_per_rev > 0 {
+                if let Err(e) = tacho.publish(pulses) {
+                    eprintln!("warning: TachometerPulses not sent: {e:?}");
+                }
+            }
+            let rpm_now = rpm_at(t_sim);
             batches += 1;
             if t_sim >= next_speed_s {
                 next_speed_s = t_sim + 1.0 / s.speed_rate_hz;

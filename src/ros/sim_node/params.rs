@@ -24,6 +24,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("housing", Boolean(true)),
         ("frame_id", Str("de_accel".into())),
         ("speed_rate_hz", Double(10.0)),
+        ("tacho_pulses_per_rev", Integer(1)),
     ]
 }
 
@@ -45,6 +46,9 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("seed", Integer(n)) if *n < 0 => Err(format!("seed must be >= 0, got {n}")),
         ("noise_rms_m_s2", Double(v)) => range(name, *v, 0.0, 1e4),
         ("speed_rate_hz", Double(v)) => range(name, *v, 0.1, 1000.0),
+        ("tacho_pulses_per_rev", Integer(n)) if !(0..=1024).contains(n) => Err(format!(
+            "tacho_pulses_per_rev must be 0 (no tachometer) ..= 1024, got {n}"
+        )),
         _ => Ok(()),
     }
 }
@@ -82,6 +86,8 @@ pub struct SimSettings {
     pub frame_id: String,
     /// ShaftSpeed rate [Hz].
     pub speed_rate_hz: f64,
+    /// Tachometer pulses per revolution on `tacho` (0: none published).
+    pub tacho_pulses_per_rev: u32,
 }
 
 impl Default for SimSettings {
@@ -102,6 +108,7 @@ impl Default for SimSettings {
             housing: true,
             frame_id: String::new(),
             speed_rate_hz: 1.0,
+            tacho_pulses_per_rev: 0,
         };
         for (n, v) in declared() {
             s.apply(n, &v);
@@ -133,6 +140,9 @@ impl NodeSettings for SimSettings {
             ("housing", Boolean(b)) => self.housing = *b,
             ("frame_id", Str(s)) => self.frame_id.clone_from(s),
             ("speed_rate_hz", Double(v)) => self.speed_rate_hz = *v,
+            ("tacho_pulses_per_rev", Integer(n)) => {
+                self.tacho_pulses_per_rev = (*n).clamp(0, 1024) as u32
+            }
             _ => {}
         }
     }

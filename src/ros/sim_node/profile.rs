@@ -9,17 +9,21 @@ pub enum SpeedProfile {
     Ramp,
     /// `rpm` for `period_s`, then `rpm_end` for `period_s`, alternating.
     Steps,
+    /// Run-up and coast-down: linear from `rpm` to `rpm_end` over `period_s`, back to
+    /// `rpm` over the next `period_s`, repeating.
+    RunUpCoastDown,
 }
 
 impl SpeedProfile {
-    /// Parses `constant`, `ramp` or `steps`.
+    /// Parses `constant`, `ramp`, `steps` or `run_up_coast_down`.
     pub fn parse(text: &str) -> Result<SpeedProfile, String> {
         match text {
             "constant" => Ok(SpeedProfile::Constant),
             "ramp" => Ok(SpeedProfile::Ramp),
             "steps" => Ok(SpeedProfile::Steps),
+            "run_up_coast_down" => Ok(SpeedProfile::RunUpCoastDown),
             _ => Err(format!(
-                "profile must be constant, ramp or steps; got {text:?}"
+                "profile must be constant, ramp, steps or run_up_coast_down; got {text:?}"
             )),
         }
     }
@@ -36,6 +40,11 @@ impl SpeedProfile {
                 } else {
                     rpm_end
                 }
+            }
+            SpeedProfile::RunUpCoastDown => {
+                let phase = (t_s.max(0.0) / period).rem_euclid(2.0);
+                let up = if phase <= 1.0 { phase } else { 2.0 - phase };
+                rpm + (rpm_end - rpm) * up
             }
         }
     }
@@ -65,6 +74,11 @@ mod tests {
         assert_eq!(r.rpm_at(50.0, 1000.0, 2000.0, 5.0), 2000.0);
         assert_eq!(SpeedProfile::Constant.rpm_at(9.0, 900.0, 0.0, 1.0), 900.0);
         assert!(SpeedProfile::parse("sine").is_err());
+        let u = SpeedProfile::parse("run_up_coast_down").unwrap();
+        assert_eq!(u.rpm_at(5.0, 600.0, 1800.0, 10.0), 1200.0);
+        assert_eq!(u.rpm_at(10.0, 600.0, 1800.0, 10.0), 1800.0);
+        assert_eq!(u.rpm_at(17.5, 600.0, 1800.0, 10.0), 900.0);
+        assert_eq!(u.rpm_at(20.0, 600.0, 1800.0, 10.0), 600.0);
         assert_eq!(defect_um_at(10.0, 0.0, 0.0), 0.0);
         assert_eq!(defect_um_at(10.0, 1.0, 0.5), 6.0);
     }

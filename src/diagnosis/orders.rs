@@ -1,0 +1,61 @@
+//! The diagnosis in orders, for a block whose speed varies: the block is resampled to
+//! constant shaft-angle steps ([`crate::dsp::order_tracking`]) and then read, unchanged,
+//! by [`analyze`] as a block at the mean speed: sample i is taken as time i / (spr x
+//! mean speed), so order k sits at k x mean speed on its axis and every fault line, a
+//! constant order, stays in its bin. The family search, slip range and decision are the
+//! constant-speed ones.
+//!
+//! The samples per turn are fs / slowest speed in the block: the resampled block is at or
+//! above the input rate everywhere (interpolation only, no aliasing), and its rate at the
+//! mean speed, `Diagnosis::fs_hz`, is fs x mean / slowest. Levels (velocity RMS, ISO zone)
+//! are those of the resampled block: for the speed variations order tracking is meant for
+//! (tens of percent in a window) they differ little from the time block's.
+
+use super::config::{AnalysisConfig, Unit};
+use super::{analyze, Diagnosis, DiagnosisError, Expectation};
+use crate::bearing::Bearing;
+use crate::dsp::order_tracking::{resample_to_angle, samples_per_rev_for, SpeedProfile};
+
+/// Diagnose `samples` (rate `fs`, first sample at time `t0_s` of `profile`) in orders.
+/// The returned diagnosis reports the mean shaft speed of the block and the rate of the
+/// resampled block at that speed (rounded up to whole Hz).
+#[allow(clippy::too_many_arguments)]
+pub fn analyze_order_tracked(
+    samples: &[f64],
+    fs: f64,
+    t0_s: f64,
+    profile: &SpeedProfile,
+    unit: Unit,
+    bearing: &Bearing,
+    config: &AnalysisConfig,
+    expectation: Option<&Expectation>,
+) -> Result<Diagnosis, DiagnosisError> {
+    crate::dsp::check_signal(samples, fs, 2)?;
+    let t1_s = t0_s + (samples.len() - 1) as f64 / fs;
+    // the rate at the mean speed, a whole number of Hz (as recorded rates are: the band
+    // edges derived from it then stay inside Nyquist), at or above fs x mean / slowest
+    let mean_hz = profile.mean_hz(t0_s, t1_s);
+    let spr = samples_per_rev_for(profile, fs, t0_s, t1_s, 1.0);
+    let rate_hz = (spr * mean_hz).ceil();
+    let angle = resample_to_angle(samples, fs, t0_s, profile, rate_hz / mean_hz)?;
+    analyze(
+        &angle.samples,
+        rate_hz,
+        unit,
+        mean_hz,
+        bearing,
+        config,
+        expectation,
+    )
+}
+
+/// True when the speed over [t0, t1] varies by more than `max_variation` (relative:
+/// (max - min) / mean): the block should then be analysed in orders.
+pub fn needs_order_tracking(
+    profile: &SpeedProfile,
+    t0_s: f64,
+    t1_s: f64,
+    max_variation: f64,
+) -> bool {
+    profile.variation(t0_s, t1_s) > max_variation
+}
