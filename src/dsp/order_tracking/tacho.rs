@@ -33,7 +33,7 @@ pub fn clean_pulses(times_s: &[f64]) -> (Vec<f64>, usize, usize) {
         };
         let gap = t - last;
         let median = median_at(i.saturating_sub(1).min(intervals.len().saturating_sub(1)));
-        if !(gap > 0.0) || gap < SPURIOUS_BELOW * median {
+        if gap.is_nan() || gap <= 0.0 || gap < SPURIOUS_BELOW * median {
             dropped += 1;
             continue;
         }
