@@ -6,8 +6,8 @@
 //! (orders of the shaft speed, forgetting time `evidence_time_s`; a speed or load jump
 //! restarts it), the verdict is decided from the accumulated spectra, and the alarm
 //! latches it: a fault (or a higher level) is raised after `alarm_raise_hops`
-//! consecutive hops, cleared after `alarm_clear_hops`. The verdict of the window alone
-//! goes to /diagnostics (`window_fault`), not into the alarm.
+//! consecutive hops, cleared after `alarm_clear_hops`. /diagnostics carries the
+//! evidence's own verdict of the hop (`evidence_fault`) next to the alarm (`fault`).
 
 use std::time::Instant;
 
@@ -40,8 +40,6 @@ pub struct LastResult {
     pub fault: &'static str,
     /// The accumulated evidence's verdict this hop.
     pub evidence_fault: &'static str,
-    /// The window's own verdict this hop.
-    pub window_fault: &'static str,
     /// Confidence 0..1 (of the accumulated verdict).
     pub confidence: f64,
     /// Severity index 0..1.
@@ -207,19 +205,6 @@ impl Channel {
             &config,
             expectation,
         );
-        let window_fault = if self.evidence.averages() > 1.0 {
-            diagnosis::decide(
-                &spectra_of_block,
-                &spectra_of_block.paths,
-                1.0,
-                bearing,
-                &config,
-                None,
-            )
-            .fault
-        } else {
-            d.fault
-        };
         self.hops += 1;
         let header = Header::new(Time::from_nanos((end_s * 1e9) as i64), &self.frame_id);
         let defect_m = d
@@ -236,7 +221,7 @@ impl Channel {
             rate_hz,
             inner_race_slip(&d),
         );
-        let mut severity = self.report(&d, header.clone(), bearing, rpm, settings, window_fault);
+        let mut severity = self.report(&d, header.clone(), bearing, rpm, settings);
         for l in &lines {
             let line = MarkedLine {
                 name: l.name.clone(),
@@ -272,7 +257,6 @@ impl Channel {
         bearing: &Bearing,
         rpm: f64,
         settings: &MonitorSettings,
-        window_fault: Fault,
     ) -> FaultSeverity {
         let h = settings.hysteresis();
         let fault = *self.fault_alarm.update(d.fault, d.fault == Fault::None, h);
@@ -321,7 +305,6 @@ impl Channel {
         self.last = Some(LastResult {
             fault: fault_name(fault),
             evidence_fault: fault_name(d.fault),
-            window_fault: fault_name(window_fault),
             confidence: m.confidence,
             severity: d.severity.index,
             level: m.level,
@@ -391,7 +374,6 @@ impl Channel {
         let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
             .with_value("fault", r.map_or("none", |r| r.fault))
             .with_value("evidence_fault", r.map_or("none", |r| r.evidence_fault))
-            .with_value("window_fault", r.map_or("none", |r| r.window_fault))
             .with_value(
                 "confidence",
                 format!("{:.3}", r.map_or(0.0, |r| r.confidence)),
