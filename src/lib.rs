@@ -10,6 +10,7 @@ pub mod bearing;
 pub mod cli;
 pub mod diagnosis;
 pub mod dsp;
+pub mod evaluation;
 pub mod io;
 pub mod model;
 pub mod monitor;

@@ -89,8 +89,8 @@ fn inner_race_impulses_modulated_at_shaft_speed_are_inner_race_down_to_minus_10_
             .iter()
             .map(|p| {
                 format!(
-                    "{} {:?} {:.2} {}",
-                    p.name, p.verdict.fault, p.verdict.confidence, p.verdict.reason
+                    "{} {:?} {:.2} {} scores {:?}",
+                    p.name, p.verdict.fault, p.verdict.confidence, p.verdict.reason, p.scores
                 )
             })
             .collect();

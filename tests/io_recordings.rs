@@ -37,7 +37,30 @@ fn check_signal(rec: &Recording, ch: &Channel, n_samples: usize) {
 #[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
 fn every_manifest_recording_reads_with_its_lengths_speed_and_rate() {
     let manifest = common::manifest();
-    assert_eq!(manifest.len(), 6, "MANIFEST.tsv should list 6 recordings");
+    // The manifest lists every recording of the folder, and only those.
+    let mut on_disk: Vec<String> = Vec::new();
+    for sub in ["cwru", "cwru-fe", "mfpt"] {
+        let dir = common::data_dir().join(sub);
+        for entry in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let name = entry.unwrap_or_else(|e| panic!("{e}")).file_name();
+            let name = name.to_string_lossy();
+            if name.ends_with(".mat") {
+                on_disk.push(format!("{sub}/{name}"));
+            }
+        }
+    }
+    on_disk.sort();
+    let mut listed: Vec<String> = manifest.iter().map(|e| e.path.clone()).collect();
+    listed.sort();
+    assert_eq!(
+        listed, on_disk,
+        "MANIFEST.tsv vs the .mat files in the data folder"
+    );
+    assert!(
+        manifest.len() >= 62,
+        "the dev set: 62 recordings, got {}",
+        manifest.len()
+    );
     for entry in &manifest {
         let path = common::recording_path(&entry.path);
         let rec = read_recording(&path).unwrap_or_else(|e| panic!("{e}"));

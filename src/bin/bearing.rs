@@ -20,6 +20,8 @@ enum Command {
     Faults(cli::faults::FaultsArgs),
     /// Diagnose a recording: fault family, confidence, levels, severity.
     Diagnose(cli::diagnose::DiagnoseArgs),
+    /// The diagnosis over every labelled record of a manifest: the scoreboard.
+    Evaluate(cli::evaluate::EvaluateArgs),
     /// Run the bearing defect model; report the expected lines, plot, CSV.
     Simulate(cli::simulate::SimulateArgs),
     /// rosbag2 MCAP bags: write one from a recording or the simulator, show one.
@@ -40,6 +42,7 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().command {
         Command::Faults(args) => cli::faults::run(&args),
         Command::Diagnose(args) => cli::diagnose::run(&args),
+        Command::Evaluate(args) => cli::evaluate::run(&args),
         Command::Simulate(args) => cli::simulate::run(&args),
         Command::Bag(command) => cli::bag::run(&command),
         Command::Replay(args) => cli::replay::run(&args),

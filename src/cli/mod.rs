@@ -4,6 +4,8 @@ pub mod bag;
 pub mod diagnose;
 pub mod diagnose_plot;
 pub mod error_line;
+pub mod evaluate;
+mod evaluate_plot;
 pub mod faults;
 pub mod plot;
 pub mod replay;

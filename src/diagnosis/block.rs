@@ -4,6 +4,7 @@
 //! ([`super::evidence::Evidence`]).
 
 use super::config::{AnalysisConfig, BandChoice, Unit};
+use super::decision::PathSignal;
 use super::families::{family_lines, family_orders, FaultFamily};
 use super::levels::{iso_boundaries_mm_s, iso_zone, OverallLevels};
 use super::DiagnosisError;
@@ -18,6 +19,8 @@ const MIN_SAMPLES: usize = 2048;
 pub struct PathSpectrum {
     /// `M1 raw`, `M2 prewhitened`, `M3 kurtogram band` or `M3 user band`.
     pub name: String,
+    /// Raw or pre-whitened signal (see [`super::decision::combine_paths`]).
+    pub signal: PathSignal,
     /// Demodulation band [Hz].
     pub band_hz: [f64; 2],
     /// Squared-envelope spectrum (amplitudes, uniform axis from 0 Hz).
@@ -150,22 +153,28 @@ fn overall_levels(
     })
 }
 
-/// The broad demodulation band of M1/M2: from three times the highest searched line
-/// (so that the envelope's own content is not in the band) to 0.98 x Nyquist.
+/// Lowest edge of any computed demodulation band: three times the highest searched
+/// line, so that neither the envelope's own lines nor the shaft-harmonic region below
+/// them are in the band (an envelope of the lines themselves is no demodulated
+/// resonance), at most a quarter of fs.
+fn lowest_band_edge(fs: f64, top_hz: f64) -> f64 {
+    (3.0 * top_hz).min(0.25 * fs)
+}
+
+/// The broad demodulation band of M1/M2: from [`lowest_band_edge`] to 0.98 x Nyquist.
 fn broad_band(fs: f64, top_hz: f64) -> (f64, f64) {
-    let high = 0.49 * fs;
-    let low = (3.0 * top_hz).min(0.5 * high);
-    (low, high)
+    (lowest_band_edge(fs, top_hz), 0.49 * fs)
 }
 
 fn path(
-    name: &str,
+    (name, kind): (&str, PathSignal),
     signal: &[f64],
     fs: f64,
     band: (f64, f64),
 ) -> Result<PathSpectrum, DiagnosisError> {
     Ok(PathSpectrum {
         name: name.to_string(),
+        signal: kind,
         band_hz: [band.0, band.1],
         spectrum: dsp::envelope_spectrum(signal, fs, band)?,
     })
@@ -183,9 +192,14 @@ fn run_paths(
     } else {
         None
     };
-    let mut paths = vec![path("M1 raw", accel, fs, broad)?];
+    let mut paths = vec![path(("M1 raw", PathSignal::Raw), accel, fs, broad)?];
     if let Some(w) = &whitened {
-        paths.push(path("M2 prewhitened", w, fs, broad)?);
+        paths.push(path(
+            ("M2 prewhitened", PathSignal::Prewhitened),
+            w,
+            fs,
+            broad,
+        )?);
     }
     let band_signal = whitened.as_deref().unwrap_or(accel);
     let mut kurtogram = None;
@@ -200,20 +214,26 @@ fn run_paths(
             ("M3 kurtogram band", band)
         }
     };
-    paths.push(path(name, band_signal, fs, band)?);
+    let kind = if whitened.is_some() {
+        PathSignal::Prewhitened
+    } else {
+        PathSignal::Raw
+    };
+    paths.push(path((name, kind), band_signal, fs, band)?);
     Ok((paths, kurtogram))
 }
 
 /// The fast kurtogram's most impulsive band among those at least `top_hz` wide (so that
-/// the envelope spectrum reaches every searched line) and starting above the searched
-/// lines and the shaft harmonics among them (at least 2 x `top_hz`), and the kurtogram.
+/// the envelope spectrum reaches every searched line) and starting at or above
+/// [`lowest_band_edge`]; the broad band when no cell qualifies. Also the kurtogram.
 fn kurtogram_band(
     signal: &[f64],
     fs: f64,
     top_hz: f64,
 ) -> Result<((f64, f64), dsp::Kurtogram), DiagnosisError> {
     let k = dsp::kurtogram(signal, fs, None)?;
-    let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), 2.0 * top_hz) {
+    let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), lowest_band_edge(fs, top_hz))
+    {
         Some(cell) => k.band_of(&cell)?,
         None => broad_band(fs, top_hz),
     };

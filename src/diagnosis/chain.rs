@@ -4,7 +4,7 @@
 
 use super::block::{block_spectra, top_line_hz, BlockSpectra, PathSpectrum};
 use super::config::{AnalysisConfig, Unit};
-use super::decision::{classify_path, combine_paths, explain_away, Fault};
+use super::decision::{classify_path, combine_paths, explain_away, Fault, PathSummary};
 use super::evidence::gamma::averaged_median;
 use super::families::{extended_comb, FaultFamily};
 use super::levels::iso_index;
@@ -62,7 +62,14 @@ pub fn decide(
         .iter()
         .map(|p| decide_path(p, shaft_hz, &orders, top_hz, averages, config))
         .collect();
-    let verdicts: Vec<_> = paths.iter().map(|p| p.verdict.clone()).collect();
+    let verdicts: Vec<_> = paths
+        .iter()
+        .map(|p| PathSummary {
+            signal: p.signal,
+            verdict: p.verdict.clone(),
+            scores: p.scores.iter().map(|&(f, _, s)| (f, s)).collect(),
+        })
+        .collect();
     let (fault, confidence, reason) = combine_paths(&verdicts);
 
     let primary = paths
@@ -189,6 +196,7 @@ fn decide_path(
         .collect();
     PathReport {
         name: path.name.clone(),
+        signal: path.signal,
         band_hz: path.band_hz,
         verdict,
         thresholds: th,

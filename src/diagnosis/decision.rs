@@ -59,7 +59,7 @@ fn halve_lines_on_comb(
             .iter()
             .any(|&c| (c - hz).abs() <= tolerance_bins * step_hz + slip_step * c)
         {
-            line.weight = line.weight.min(0.5);
+            line.weight = line.weight.min(0.0);
         }
     }
 }
@@ -213,7 +213,9 @@ pub fn strength(score: f64) -> f64 {
 
 /// Choose among detected families: the best score must beat every other family's score
 /// by the margin (`max_score_ratio`; half of it for ball and cage, which must also be
-/// the only detected family). Otherwise `none` ("ambiguous").
+/// the only detected family). Otherwise `none` ("ambiguous"). A cage comb with any
+/// significant ball line is `none` too: a rolling element that is damaged also modulates
+/// its impacts at the cage rate (FTF), so the two are not told apart by the FTF comb.
 pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVerdict {
     let best = verdicts
         .iter()
@@ -229,6 +231,25 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
         };
     };
     let family = best.fit.family;
+    if family == FaultFamily::Cage {
+        let ball_lines = verdicts
+            .iter()
+            .filter(|v| v.fit.family == FaultFamily::Ball)
+            .flat_map(|v| v.fit.lines.iter())
+            .filter(|l| l.significant && l.weight > 0.0)
+            .count();
+        if ball_lines > 0 {
+            return PathVerdict {
+                fault: Fault::None,
+                confidence: 0.0,
+                score_ratio: 0.0,
+                reason: format!(
+                    "cage-rate modulation with {ball_lines} rolling-element line(s): a damaged \
+                     ball (its impacts vary once per cage turn) or the cage, not named"
+                ),
+            };
+        }
+    }
     let second = verdicts
         .iter()
         .filter(|v| v.fit.family != family)
@@ -287,17 +308,100 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
 /// i.e. a score of about 6.4: several lines well past the pair threshold, no competitor).
 pub const SINGLE_PATH_CONFIDENCE: f64 = 0.8;
 
+/// What signal a path demodulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PathSignal {
+    /// The raw acceleration: deterministic components (tones, their beats) are still in it.
+    Raw,
+    /// The cepstrally pre-whitened signal: discrete spectral components removed, so
+    /// envelope lines come from (cyclo-stationary) impacts, as a bearing fault's do.
+    Prewhitened,
+}
+
+/// Path confidence from which the raw path alone may name a fault (when the pre-whitened
+/// paths lean to the same family): it competes with the deterministic-tone explanation,
+/// so it must be stronger than a trusted single path. A dev-set figure with its margin:
+/// between the healthy drive-end channel of CWRU fan-end record 302 (raw path 0.80, a
+/// false alarm) and a jittered inner-race impulse train at -10 dB in white noise (0.99).
+pub const RAW_ALONE_CONFIDENCE: f64 = 0.9;
+
+/// What [`combine_paths`] needs of one path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSummary {
+    pub signal: PathSignal,
+    pub verdict: PathVerdict,
+    /// Every family's score on this path (detected or not).
+    pub scores: Vec<(FaultFamily, f64)>,
+}
+
+/// The family with the largest score summed over the pre-whitened paths, if any scores.
+fn whitened_leader(paths: &[PathSummary]) -> Option<Fault> {
+    FaultFamily::ALL
+        .iter()
+        .map(|&f| {
+            let total: f64 = paths
+                .iter()
+                .filter(|p| p.signal == PathSignal::Prewhitened)
+                .flat_map(|p| p.scores.iter())
+                .filter(|(g, _)| *g == f)
+                .map(|(_, s)| s)
+                .sum();
+            (f, total)
+        })
+        .filter(|(_, total)| *total > 0.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(f, _)| f.into())
+}
+
 /// Combine the verdicts of several paths (M1 raw, M2 pre-whitened, M3 band):
-/// - paths naming two different faults -> `none` (conflict);
-/// - a fault needs at least two agreeing paths when two or more ran (one path against
-///   the others' `none` is a disagreement -> `none`), except an inner- or outer-race
-///   verdict whose single path is strong and unambiguous (path confidence >=
-///   [`SINGLE_PATH_CONFIDENCE`]); a cage fault needs all paths;
+/// - the trusted paths are the pre-whitened ones (all paths when none ran). A fault that
+///   only the raw path names is kept only when the pre-whitened paths, below detection,
+///   still point at the same family (largest summed score): a comb that vanishes after
+///   pre-whitening is made of discrete tones (beats of deterministic components),
+///   which a bearing fault's jittered impacts are not (measured on the CWRU fan-end
+///   outer-race records, whose raw path alone shows an inner-race-like comb with no
+///   trace of it after pre-whitening); and the raw path must then be very strong
+///   ([`RAW_ALONE_CONFIDENCE`]);
+/// - trusted paths naming two different faults -> `none` (conflict);
+/// - a fault needs two agreeing paths (the raw path's agreement counts), except an
+///   inner- or outer-race verdict of one path that is strong and unambiguous (path
+///   confidence >= [`SINGLE_PATH_CONFIDENCE`]); a cage fault needs all paths;
 /// - confidence = mean confidence of the agreeing paths x sqrt(agreeing / run).
-pub fn combine_paths(paths: &[PathVerdict]) -> (Fault, f64, String) {
-    let named: Vec<&PathVerdict> = paths.iter().filter(|p| p.fault != Fault::None).collect();
+pub fn combine_paths(paths: &[PathSummary]) -> (Fault, f64, String) {
+    let any_whitened = paths.iter().any(|p| p.signal == PathSignal::Prewhitened);
+    let raw_only: Vec<&PathVerdict> = paths
+        .iter()
+        .filter(|p| any_whitened && p.signal == PathSignal::Raw && p.verdict.fault != Fault::None)
+        .map(|p| &p.verdict)
+        .collect();
+    let mut named: Vec<&PathVerdict> = paths
+        .iter()
+        .filter(|p| !any_whitened || p.signal == PathSignal::Prewhitened)
+        .map(|p| &p.verdict)
+        .filter(|v| v.fault != Fault::None)
+        .collect();
+    if named.is_empty() {
+        if let Some(raw) = raw_only.first() {
+            if whitened_leader(paths) != Some(raw.fault) || raw.confidence < RAW_ALONE_CONFIDENCE {
+                return (
+                    Fault::None,
+                    0.0,
+                    format!(
+                        "{:?} seen only before pre-whitening, with no trace of it after \
+                         (discrete tones, not impacts): no diagnosis",
+                        raw.fault
+                    ),
+                );
+            }
+            named = raw_only.clone();
+        }
+    }
     let Some(first) = named.first() else {
-        let conf = paths.iter().map(|p| p.confidence).fold(1.0, f64::min);
+        let conf = paths
+            .iter()
+            .map(|p| p.verdict.confidence)
+            .fold(1.0, f64::min);
         return (Fault::None, conf, "no path names a fault".into());
     };
     if named.iter().any(|p| p.fault != first.fault) {
@@ -308,8 +412,13 @@ pub fn combine_paths(paths: &[PathVerdict]) -> (Fault, f64, String) {
             format!("paths disagree ({}): no diagnosis", list.join(" vs ")),
         );
     }
+    let agreeing: Vec<&PathVerdict> = paths
+        .iter()
+        .map(|p| &p.verdict)
+        .filter(|p| p.fault == first.fault)
+        .collect();
     let n_run = paths.len().max(1) as f64;
-    let n_agree = named.len() as f64;
+    let n_agree = agreeing.len() as f64;
     let strong_single = matches!(first.fault, Fault::InnerRace | Fault::OuterRace)
         && named.iter().any(|p| p.confidence >= SINGLE_PATH_CONFIDENCE);
     let needed = match first.fault {
@@ -317,23 +426,110 @@ pub fn combine_paths(paths: &[PathVerdict]) -> (Fault, f64, String) {
         _ if strong_single => 1,
         _ => paths.len().min(2),
     };
-    if named.len() < needed {
+    if agreeing.len() < needed {
         return (
             Fault::None,
             0.0,
             format!(
                 "{:?} seen by {} of {} paths (needs {needed}): no diagnosis",
                 first.fault,
-                named.len(),
+                agreeing.len(),
                 paths.len()
             ),
         );
     }
-    let mean = named.iter().map(|p| p.confidence).sum::<f64>() / n_agree;
+    let mean = agreeing.iter().map(|p| p.confidence).sum::<f64>() / n_agree;
     let conf = (mean * (n_agree / n_run).sqrt()).clamp(0.0, 1.0);
     (
         first.fault,
         conf,
-        format!("{} of {} paths agree", named.len(), paths.len()),
+        format!("{} of {} paths agree", agreeing.len(), paths.len()),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(signal: PathSignal, (fault, confidence): (Fault, f64)) -> PathSummary {
+        let scores = FaultFamily::ALL
+            .iter()
+            .map(|&f| (f, if Fault::from(f) == fault { 5.0 } else { 0.0 }))
+            .collect();
+        PathSummary {
+            signal,
+            verdict: PathVerdict {
+                fault,
+                confidence,
+                score_ratio: 0.0,
+                reason: String::new(),
+            },
+            scores,
+        }
+    }
+
+    fn paths(raw: (Fault, f64), m2: (Fault, f64), m3: (Fault, f64)) -> Vec<PathSummary> {
+        vec![
+            summary(PathSignal::Raw, raw),
+            summary(PathSignal::Prewhitened, m2),
+            summary(PathSignal::Prewhitened, m3),
+        ]
+    }
+
+    #[test]
+    fn the_raw_path_alone_names_a_fault_only_when_the_whitened_paths_point_at_it() {
+        use Fault::{InnerRace, None as NoFault, OuterRace};
+        let mut p = paths((InnerRace, 0.95), (NoFault, 0.9), (NoFault, 0.9));
+        let (f, _, reason) = combine_paths(&p);
+        assert_eq!(f, NoFault);
+        assert!(reason.contains("only before pre-whitening"), "{reason}");
+        // Below detection, the whitened paths lean to the same family: kept.
+        p[1].scores[0].1 = 1.0;
+        assert_eq!(combine_paths(&p).0, InnerRace);
+        // ... but a raw path below RAW_ALONE_CONFIDENCE is not enough.
+        p[0].verdict.confidence = 0.85;
+        assert_eq!(combine_paths(&p).0, NoFault);
+        p[0].verdict.confidence = 0.95;
+        // ... to another family: not.
+        p[2].scores[1].1 = 2.0;
+        assert_eq!(combine_paths(&p).0, NoFault);
+        // A weak raw path alone needs a second path in any case.
+        let mut weak = paths((OuterRace, 0.5), (NoFault, 0.9), (NoFault, 0.9));
+        weak[1].scores[1].1 = 1.0;
+        assert_eq!(combine_paths(&weak).0, NoFault);
+    }
+
+    #[test]
+    fn a_raw_path_that_disagrees_does_not_veto_the_prewhitened_paths() {
+        use Fault::{InnerRace, None as NoFault, OuterRace};
+        let p = paths((InnerRace, 0.6), (OuterRace, 0.6), (OuterRace, 0.6));
+        assert_eq!(combine_paths(&p).0, OuterRace);
+        // One pre-whitened path against a raw one: only when strong.
+        let weak = paths((InnerRace, 0.6), (OuterRace, 0.6), (NoFault, 0.5));
+        assert_eq!(combine_paths(&weak).0, NoFault);
+        let strong = paths((InnerRace, 0.6), (OuterRace, 0.85), (NoFault, 0.5));
+        assert_eq!(combine_paths(&strong).0, OuterRace);
+    }
+
+    #[test]
+    fn agreement_of_two_paths_or_one_strong_trusted_path_names_a_race_fault() {
+        use Fault::{Cage, InnerRace, None as NoFault, OuterRace};
+        let two = paths((OuterRace, 0.4), (OuterRace, 0.4), (NoFault, 0.5));
+        let (f, conf, _) = combine_paths(&two);
+        assert_eq!(f, OuterRace);
+        assert!((conf - 0.4 * (2.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        let conflict = paths((NoFault, 0.4), (OuterRace, 0.9), (InnerRace, 0.9));
+        assert_eq!(combine_paths(&conflict).0, NoFault);
+        let cage = paths((Cage, 0.9), (Cage, 0.9), (NoFault, 0.9));
+        assert_eq!(combine_paths(&cage).0, NoFault);
+    }
+
+    #[test]
+    fn without_prewhitened_paths_every_path_is_trusted() {
+        let p = vec![
+            summary(PathSignal::Raw, (Fault::InnerRace, 0.9)),
+            summary(PathSignal::Raw, (Fault::None, 0.5)),
+        ];
+        assert_eq!(combine_paths(&p).0, Fault::InnerRace);
+    }
 }

@@ -179,7 +179,14 @@ pub fn extended_comb(
                 h += 1.0;
             }
         }
-        FaultFamily::OuterRace => multiples(orders.ftf, &mut out),
+        FaultFamily::OuterRace => {
+            multiples(orders.ftf, &mut out);
+            let mut h = 1.0;
+            while (h * orders.bpfo - 2.0) * unit <= max_hz {
+                out.extend([-2.0, -1.0, 1.0, 2.0].map(|m| (h * orders.bpfo + m) * unit));
+                h += 1.0;
+            }
+        }
         FaultFamily::Ball => {
             multiples(2.0 * orders.bsf, &mut out);
             let base = out.clone();

@@ -109,6 +109,8 @@ impl FamilyReport {
 pub struct PathReport {
     /// `M1 raw`, `M2 prewhitened`, `M3 kurtogram band` or `M3 user band`.
     pub name: String,
+    /// Raw or pre-whitened signal (the raw path alone never names a fault).
+    pub signal: super::decision::PathSignal,
     pub band_hz: [f64; 2],
     #[serde(flatten)]
     pub verdict: PathVerdict,

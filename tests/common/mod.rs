@@ -63,76 +63,17 @@ pub fn recording_path(name: &str) -> PathBuf {
     path
 }
 
-/// One row of MANIFEST.tsv.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ManifestEntry {
-    /// Path relative to the data folder, e.g. `cwru/normal_0_97.mat`.
-    pub path: String,
-    pub dataset: String,
-    /// `ball`, `inner_race`, `outer_race (centred 6 o'clock)`, `normal`.
-    pub fault_type: String,
-    pub sample_rate_hz: f64,
-    /// Speed stored in the file, r/min (MFPT: shaft rate x 60).
-    pub rpm_in_file: f64,
-    /// Length of the drive-end (CWRU) or `gs` (MFPT) signal.
-    pub n_samples: usize,
-    pub sha256: String,
-}
+/// One row of MANIFEST.tsv (the library's parser: one place for the format).
+pub type ManifestEntry = bearing_monitor::evaluation::ManifestRow;
 
-/// All rows of MANIFEST.tsv. Panics (naming the line) when the manifest is missing or
-/// a row does not parse.
+/// All rows of MANIFEST.tsv. Panics (naming the file and the line) when the manifest is
+/// missing or a row does not parse.
 pub fn manifest() -> Vec<ManifestEntry> {
     let path = data_dir().join("MANIFEST.tsv");
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split('\t').collect();
-    let column = |name: &str| {
-        header
-            .iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("{}: no column {name:?}", path.display()))
-    };
-    let (c_path, c_dataset, c_fault, c_fs, c_rpm, c_n, c_sha) = (
-        column("path"),
-        column("dataset"),
-        column("fault_type"),
-        column("sample_rate_hz"),
-        column("rpm_in_file"),
-        column("n_samples_DE_or_gs"),
-        column("sha256"),
-    );
-    lines
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, line)| {
-            let fields: Vec<&str> = line.split('\t').collect();
-            let field = |c: usize| {
-                *fields
-                    .get(c)
-                    .unwrap_or_else(|| panic!("{} line {}: too few fields", path.display(), i + 2))
-            };
-            let number = |c: usize| -> f64 {
-                // "1500 (shaft 25 Hz)" -> 1500
-                let raw = field(c);
-                raw.split_whitespace()
-                    .next()
-                    .and_then(|w| w.parse().ok())
-                    .unwrap_or_else(|| {
-                        panic!("{} line {}: {raw:?} is not a number", path.display(), i + 2)
-                    })
-            };
-            ManifestEntry {
-                path: field(c_path).to_string(),
-                dataset: field(c_dataset).to_string(),
-                fault_type: field(c_fault).to_string(),
-                sample_rate_hz: number(c_fs),
-                rpm_in_file: number(c_rpm),
-                n_samples: number(c_n) as usize,
-                sha256: field(c_sha).to_string(),
-            }
-        })
-        .collect()
+    bearing_monitor::evaluation::parse_manifest(&text)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The manifest row of `path` (relative to the data folder). Panics when absent.

@@ -17,6 +17,7 @@
 pub mod gamma;
 
 use super::block::PathSpectrum;
+use super::decision::PathSignal;
 use crate::dsp::Spectrum;
 
 /// Largest speed drift from the speed at the restart before the evidence restarts
@@ -87,6 +88,7 @@ impl std::fmt::Display for Restart {
 #[derive(Debug, Clone)]
 struct PathSum {
     name: String,
+    signal: PathSignal,
     band_hz: [f64; 2],
     /// sum of w x (power / hop median) per order bin
     power: Vec<f64>,
@@ -289,6 +291,7 @@ impl Evidence {
                 .iter()
                 .map(|p| PathSum {
                     name: p.name.clone(),
+                    signal: p.signal,
                     band_hz: p.band_hz,
                     power: vec![0.0; bins],
                     scale: 1.0,
@@ -336,6 +339,7 @@ impl Evidence {
             .iter()
             .map(|p| PathSpectrum {
                 name: p.name.clone(),
+                signal: p.signal,
                 band_hz: p.band_hz,
                 spectrum: Spectrum {
                     start_hz: 0.0,

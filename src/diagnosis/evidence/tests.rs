@@ -10,6 +10,7 @@ fn line_spectrum(step_hz: f64, bins: usize, line_hz: f64, seed: u64) -> PathSpec
     values[k] = 1.0;
     PathSpectrum {
         name: "M1 raw".into(),
+        signal: PathSignal::Raw,
         band_hz: [100.0, 1000.0],
         spectrum: Spectrum {
             start_hz: 0.0,

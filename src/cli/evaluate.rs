@@ -1,0 +1,299 @@
+//! `bearing evaluate`: the diagnosis over every labelled record of a manifest, as a
+//! scoreboard (per-record table, confusion matrix, recall, wrong families, healthy
+//! checks), text or JSON, and a PNG of the confusion matrix and the score margins.
+
+use crate::bearing::Catalog;
+use crate::diagnosis::decision::PathSignal;
+use crate::diagnosis::families::LineKind;
+use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, FaultFamily};
+use crate::evaluation::scoreboard::{fault_name, Figures, TRUTH_ROWS, VERDICT_COLUMNS};
+use crate::evaluation::{
+    parse_manifest, plan, Case, CaseKind, CaseResult, Scoreboard, DRIVE_END_DURING_FAN_END_IR,
+};
+use crate::io::read_recording;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+#[derive(Args, Debug)]
+pub struct EvaluateArgs {
+    /// Manifest of labelled recordings (paths relative to its folder).
+    #[arg(long, default_value = "../shared/data/MANIFEST.tsv")]
+    pub manifest: PathBuf,
+    /// Only records whose path contains this text (e.g. `cwru-fe/`, `mfpt/`).
+    #[arg(long)]
+    pub only: Option<String>,
+    /// Print one JSON object (the scoreboard with every record) instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a PNG: confusion matrix and per-record score margins.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Worker threads (default: the cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Read and plan the manifest, diagnose every case, score.
+pub fn evaluate(manifest: &Path, only: Option<&str>, threads: usize) -> Result<Scoreboard> {
+    let text = std::fs::read_to_string(manifest)
+        .with_context(|| format!("reading manifest {}", manifest.display()))?;
+    let rows = parse_manifest(&text).with_context(|| format!("in {}", manifest.display()))?;
+    let folder = manifest.parent().unwrap_or(Path::new("."));
+    let cases: Vec<Case> = plan(&rows)
+        .into_iter()
+        .filter(|c| only.is_none_or(|o| c.path.contains(o)))
+        .collect();
+    if cases.is_empty() {
+        bail!("{}: no labelled record to evaluate", manifest.display());
+    }
+    let next = AtomicUsize::new(0);
+    let results = Mutex::new(Vec::with_capacity(cases.len()));
+    let progress = indicatif::ProgressBar::new(cases.len() as u64);
+    std::thread::scope(|s| {
+        for _ in 0..threads.max(1) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(case) = cases.get(i) else { break };
+                let r = run_case(folder, case);
+                progress.inc(1);
+                if let Ok(mut v) = results.lock() {
+                    v.push((i, r));
+                }
+            });
+        }
+    });
+    progress.finish_and_clear();
+    let mut results = results.into_inner().unwrap_or_default();
+    results.sort_by_key(|(i, _)| *i);
+    Ok(Scoreboard::new(
+        results.into_iter().map(|(_, r)| r).collect(),
+    ))
+}
+
+/// Diagnose one case's channel of its recording (the file's rate, speed and unit).
+pub fn diagnose_case(folder: &Path, case: &Case) -> Result<Diagnosis> {
+    let path = folder.join(&case.path);
+    let rec = read_recording(&path)?;
+    let channel = rec.channel(Some(case.channel))?;
+    let fs = rec
+        .sample_rate_hz
+        .with_context(|| format!("{}: no sample rate", path.display()))?;
+    let rpm = rec
+        .rpm
+        .with_context(|| format!("{}: no shaft speed", path.display()))?;
+    let bearing = Catalog::builtin().get(case.bearing)?;
+    let unit = channel.unit.unwrap_or(diagnosis::Unit::G);
+    Ok(diagnosis::analyze(
+        &channel.samples,
+        fs,
+        unit,
+        rpm / 60.0,
+        bearing,
+        &AnalysisConfig::default(),
+        None,
+    )?)
+}
+
+/// The strongest 1 x BPFI line over the pre-whitened paths [dB over the local floor].
+fn bpfi_snr_db(d: &Diagnosis) -> f64 {
+    d.paths
+        .iter()
+        .filter(|p| p.signal == PathSignal::Prewhitened)
+        .flat_map(|p| p.families.iter())
+        .filter(|f| f.family == FaultFamily::InnerRace)
+        .flat_map(|f| f.lines.iter())
+        .filter(|l| l.kind == LineKind::Harmonic { h: 1 })
+        .map(|l| l.snr_db)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// For an investigated drive-end channel: where each bearing's BPFI is strongest. A
+/// line transmitted from one end is weaker at the other; two sources, one at each end,
+/// show each bearing's BPFI strongest on its own accelerometer.
+fn localisation(folder: &Path, case: &Case) -> Result<String> {
+    let snr = |channel: &'static str, bearing: &'static str| -> Result<f64> {
+        let probe = Case {
+            channel,
+            bearing,
+            ..case.clone()
+        };
+        Ok(bpfi_snr_db(&diagnose_case(folder, &probe)?))
+    };
+    let (de_6205, fe_6205) = (snr("DE", "SKF-6205")?, snr("FE", "SKF-6205")?);
+    let (fe_6203, de_6203) = (snr("FE", "SKF-6203")?, snr("DE", "SKF-6203")?);
+    Ok(format!(
+        "1xBPFI over floor: 6205 (drive end) DE {de_6205:.1} dB, FE {fe_6205:.1} dB; \
+         6203 (fan end) FE {fe_6203:.1} dB, DE {de_6203:.1} dB"
+    ))
+}
+
+fn run_case(folder: &Path, case: &Case) -> CaseResult {
+    let note = (case.kind == CaseKind::Investigate)
+        .then(|| localisation(folder, case).unwrap_or_else(|e| format!("{e:#}")));
+    match diagnose_case(folder, case) {
+        Ok(d) => CaseResult {
+            note,
+            case: case.clone(),
+            verdict: Some(d.fault),
+            confidence: d.confidence,
+            margin: margin(&d, case.truth),
+            reason: d.reason.clone(),
+            paths: d
+                .paths
+                .iter()
+                .map(|p| (p.name.clone(), p.verdict.fault))
+                .collect(),
+            error: None,
+        },
+        Err(e) => CaseResult {
+            note,
+            case: case.clone(),
+            verdict: None,
+            confidence: 0.0,
+            margin: 0.0,
+            reason: String::new(),
+            paths: Vec::new(),
+            error: Some(format!("{e:#}")),
+        },
+    }
+}
+
+/// Truth family score minus the best other family's, on the path where it is largest;
+/// for `none`, minus the best detected family score (0 when nothing is detected).
+fn margin(d: &Diagnosis, truth: Fault) -> f64 {
+    let per_path = d.paths.iter().map(|p| {
+        let truth_score = p
+            .scores
+            .iter()
+            .filter(|(f, _, _)| Fault::from(*f) == truth)
+            .map(|s| s.2)
+            .fold(0.0, f64::max);
+        let other = p
+            .scores
+            .iter()
+            .filter(|(f, detected, _)| {
+                Fault::from(*f) != truth && (truth != Fault::None || *detected)
+            })
+            .map(|s| s.2)
+            .fold(0.0, f64::max);
+        truth_score - other
+    });
+    per_path.fold(f64::NEG_INFINITY, f64::max).max(-1e3)
+}
+
+pub fn run(args: &EvaluateArgs) -> Result<()> {
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let board = evaluate(&args.manifest, args.only.as_deref(), threads)?;
+    if let Some(path) = &args.plot {
+        super::evaluate_plot::plot(path, &board)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&board)?);
+    } else {
+        print_text(&board);
+    }
+    Ok(())
+}
+
+fn verdict_text(r: &CaseResult) -> &'static str {
+    r.verdict.map_or("FAILED", fault_name)
+}
+
+fn outcome(r: &CaseResult) -> &'static str {
+    match r.case.kind {
+        CaseKind::Investigate => "see note",
+        _ if r.verdict.is_none() => "FAILED",
+        _ if r.right() => "ok",
+        _ if r.wrong_family() => "WRONG FAMILY",
+        _ => "miss",
+    }
+}
+
+fn print_figures(name: &str, f: &Figures) {
+    let recall: Vec<String> = f
+        .recall
+        .iter()
+        .filter(|r| r.total > 0)
+        .map(|r| format!("{} {}/{}", fault_name(r.family), r.right, r.total))
+        .collect();
+    println!(
+        "{name:<8} fault records {:>2}: right {:>2}, wrong family {}, none {}, failed {} | {} | healthy checks none {}/{}",
+        f.fault_records,
+        f.right,
+        f.wrong_family,
+        f.none,
+        f.failed,
+        recall.join(", "),
+        f.healthy_none,
+        f.healthy_checks
+    );
+}
+
+fn print_text(board: &Scoreboard) {
+    println!(
+        "{:<46} {:<3} {:<9} {:<11} {:<11} {:>6} {:>7}  outcome",
+        "record", "ch", "bearing", "truth", "verdict", "conf", "margin"
+    );
+    for r in &board.results {
+        let name = r.case.path.rsplit('/').next().unwrap_or(&r.case.path);
+        println!(
+            "{:<46} {:<3} {:<9} {:<11} {:<11} {:>6.2} {:>7.1}  {}",
+            name,
+            r.case.channel,
+            r.case.bearing,
+            fault_name(r.case.truth),
+            verdict_text(r),
+            r.confidence,
+            r.margin,
+            outcome(r)
+        );
+        if let Some(e) = &r.error {
+            println!("    error: {e}");
+        }
+        if let Some(n) = &r.note {
+            println!("    {n}");
+        }
+    }
+    println!();
+    println!("confusion matrix (fault records; rows truth, columns verdict):");
+    let mut header = format!("{:<12}", "");
+    for c in VERDICT_COLUMNS {
+        header.push_str(&format!("{:>11}", fault_name(c)));
+    }
+    header.push_str(&format!("{:>11}", "failed"));
+    println!("{header}");
+    for (t, row) in TRUTH_ROWS.iter().zip(&board.confusion) {
+        let mut line = format!("{:<12}", fault_name(*t));
+        for n in row {
+            line.push_str(&format!("{n:>11}"));
+        }
+        println!("{line}");
+    }
+    println!();
+    print_figures("all", &board.all);
+    for (part, f) in &board.parts {
+        print_figures(part.name(), f);
+    }
+    let investigated: Vec<&CaseResult> = board
+        .results
+        .iter()
+        .filter(|r| r.case.kind == CaseKind::Investigate)
+        .collect();
+    if !investigated.is_empty() {
+        let named = investigated
+            .iter()
+            .filter(|r| r.verdict == Some(Fault::InnerRace))
+            .count();
+        println!(
+            "not counted: DE channel of {} fan-end inner-race records ({} say inner_race): {}",
+            investigated.len(),
+            named,
+            DRIVE_END_DURING_FAN_END_IR
+        );
+    }
+}

@@ -1,0 +1,82 @@
+//! The scoreboard over the labelled dev set (every row of MANIFEST.tsv, as `bearing
+//! evaluate` runs it) must not fall below the figures the code reaches: a change that
+//! loses records, or names a wrong family, fails here. The floors are the measured
+//! figures (see docs/diagnosis-evaluation.md for their history), not targets.
+//! Needs the recordings: run with
+//! `BEARING_DATA_DIR=/work/shared/data cargo test --test diagnosis_evaluation -- --include-ignored`.
+
+mod common;
+
+use bearing_monitor::cli::evaluate::evaluate;
+use bearing_monitor::diagnosis::Fault;
+use bearing_monitor::evaluation::scoreboard::Figures;
+use bearing_monitor::evaluation::{CaseKind, Part};
+
+fn recall(f: &Figures, family: Fault) -> (usize, usize) {
+    f.recall
+        .iter()
+        .find(|r| r.family == family)
+        .map_or((0, 0), |r| (r.right, r.total))
+}
+
+fn at_least(what: &str, got: usize, floor: usize) {
+    assert!(got >= floor, "{what}: {got} < floor {floor}");
+}
+
+#[test]
+#[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
+fn the_dev_set_scoreboard_holds_its_floors() {
+    let manifest = common::data_dir().join("MANIFEST.tsv");
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let board = evaluate(&manifest, None, threads).unwrap_or_else(|e| panic!("{e:#}"));
+    for r in &board.results {
+        assert!(
+            r.error.is_none(),
+            "{} {}: {:?}",
+            r.case.path,
+            r.case.channel,
+            r.error
+        );
+    }
+    let all = &board.all;
+    assert_eq!(
+        all.fault_records, 61,
+        "labelled fault records in the dev set"
+    );
+    assert_eq!(
+        all.healthy_checks, 34,
+        "healthy checks (33 fan-end DE + normal 97)"
+    );
+    // No wrong family anywhere, every healthy check `none`.
+    assert_eq!(all.wrong_family, 0, "wrong families");
+    assert_eq!(
+        all.healthy_none, all.healthy_checks,
+        "healthy checks not `none`"
+    );
+    at_least("all right", all.right, 42);
+    at_least("inner race right", recall(all, Fault::InnerRace).0, 20);
+    at_least("outer race right", recall(all, Fault::OuterRace).0, 22);
+    let part = |p: Part| {
+        &board
+            .parts
+            .iter()
+            .find(|(q, _)| *q == p)
+            .unwrap_or_else(|| panic!("no {p:?} records"))
+            .1
+    };
+    // The tuning part and the checking parts, each held.
+    at_least("cwru-fe right", part(Part::CwruFanEnd).right, 27);
+    at_least("cwru-de right", part(Part::CwruDriveEnd).right, 3);
+    at_least("mfpt right", part(Part::Mfpt).right, 12);
+    // The investigated drive-end channels carry their localisation evidence.
+    let investigated: Vec<_> = board
+        .results
+        .iter()
+        .filter(|r| r.case.kind == CaseKind::Investigate)
+        .collect();
+    assert_eq!(investigated.len(), 12);
+    assert!(investigated.iter().all(|r| r
+        .note
+        .as_deref()
+        .is_some_and(|n| n.contains("6205 (drive end) DE"))));
+}
