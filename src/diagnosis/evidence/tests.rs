@@ -156,11 +156,13 @@ fn noise_stays_none_and_a_weak_fault_emerges_only_in_the_average() {
             if amplitude == 0.0 {
                 assert_eq!(acc.fault, Fault::None, "hop {k}: {}", acc.reason);
             }
-            if k >= hops / 2 {
+            if k >= 2 * hops / 3 {
                 late.push(acc.fault);
             }
         }
-        // measured: 1.5 is never seen in one block, and in the average from hop 4 on
+        // measured: 1.9 is seen in at most 2 single blocks, and in the average from hop 14
+        // on (the raw path sees it from hop 4, but a raw-path verdict needs the pre-whitened
+        // paths to lean the same way, and in white noise they need more averages)
         assert!(
             late.iter().all(|f| *f == want),
             "amplitude {amplitude}: {late:?}"
@@ -177,4 +179,4 @@ fn noise_stays_none_and_a_weak_fault_emerges_only_in_the_average() {
 }
 
 /// Impulse amplitude (noise sigma 1) too weak for one block, clear in 12.
-const WEAK: f64 = 1.5;
+const WEAK: f64 = 1.9;
