@@ -14,6 +14,9 @@
 #               time; the monitor must report inner_race and outer_race. Needs the
 #               recordings (BEARING_DATA_DIR, default ../shared/data): without them this
 #               scenario is reported SKIPPED with the reason (BEARING_REQUIRE_DATA=1: FAIL).
+#   lifecycle   bearing_monitor -p lifecycle:=true + bearing_sim: tests/python/lifecycle_interop.py
+#               (lifecycle_msgs services and transition_event from rclpy: each transition,
+#               refused ones, and that an unconfigured or inactive monitor publishes nothing).
 #   BEARING_TEST_ROS_OUT=DIR keeps the outputs (monitor JSON, the plotter's PNG) in DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -147,6 +150,22 @@ run_json() {
 
 # Scenario "recordings": rclpy publishes real CWRU recordings (VibrationBatch in g at
 # 12 kHz, ShaftSpeed from the file) at real time to a fresh bearing_monitor each.
+run_lifecycle() {
+    local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" sim_pid mon_pid
+    echo "== scenario lifecycle"
+    ROS_DOMAIN_ID=21 "$bin/bearing_monitor" --ros-args --params-file params/monitor.yaml -r __ns:=/managed \
+        -p lifecycle:=true -p use_model:=false > "$OUT/monitor-lc.out" 2> "$OUT/monitor-lc.err" &
+    mon_pid=$!
+    ROS_DOMAIN_ID=21 "$bin/bearing_sim" --duration-s 300 --ros-args --params-file params/sim.yaml -r __ns:=/managed \
+        > "$OUT/sim-lc.out" 2> "$OUT/sim-lc.err" &
+    sim_pid=$!
+    ROS_DOMAIN_ID=21 "$VENV/bin/python" tests/python/lifecycle_interop.py --ns /managed --timeout 30 || status=$?
+    kill "$sim_pid" "$mon_pid" 2>/dev/null || true
+    wait "$sim_pid" "$mon_pid" 2>/dev/null || true
+    grep -h "^error" "$OUT/monitor-lc.err" "$OUT/sim-lc.err" >&2 && status=1
+    return "$status"
+}
+
 run_recordings() {
     local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" mon_pid file fault
     echo "== scenario recordings"
@@ -179,6 +198,7 @@ run_scenario rclpy-first || failed=$((failed + 1))
 run_nodes || failed=$((failed + 1))
 run_json || failed=$((failed + 1))
 run_recordings || failed=$((failed + 1))
+run_lifecycle || failed=$((failed + 1))
 echo "test-ros: wall time $(( ($(date +%s%N) - start_ns) / 1000000 )) ms"
-echo "test-ros: $((5 - failed - SKIPPED)) passed, $failed failed, $SKIPPED skipped"
+echo "test-ros: $((6 - failed - SKIPPED)) passed, $failed failed, $SKIPPED skipped"
 [[ "$failed" -eq 0 ]]

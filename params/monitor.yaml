@@ -33,3 +33,5 @@
     alarm_raise_hops: 3             # consecutive hops before a fault (or a higher level) is raised, 1..1000
     alarm_clear_hops: 6             # consecutive hops before a fault is cleared (or a level lowered), 1..1000
     warn_defect_um: 5.0             # defect size [um] of the model's expected lines when no equivalent defect is estimated, 0 < x <= 1e4
+    analysis_threads: 0             # hop-analysis worker threads, 0 = one per core; channels are spread over them, each channel's hops in order on one; 0..256; start-up only
+    lifecycle: false                # true: a managed node (starts unconfigured; lifecycle_msgs services ~/change_state, ~/get_state, ...; inactive = no subscriptions, no output); start-up only

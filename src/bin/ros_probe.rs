@@ -31,6 +31,7 @@ use bearing_monitor::ros::messages::{
 use bearing_monitor::ros::node::{domain_id_from, NodeSetup};
 use bearing_monitor::ros::qos;
 use bearing_monitor::ros::reports::MarkedLine;
+use bearing_monitor::ros::runtime::{runtime, sleep, spawn_spinner};
 use clap::Parser;
 use futures::StreamExt as _;
 use ros2_client::ParameterValue;
@@ -176,8 +177,8 @@ fn run() -> anyhow::Result<()> {
         &qos::reliable(qos::DEFAULT_DEPTH),
     )?;
 
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
+    let rt = runtime(1)?;
+    spawn_spinner(&rt, &mut node)?;
     announce_ready(
         &node,
         &format!("after_ms={}", started.elapsed().as_millis()),
@@ -271,12 +272,18 @@ fn run() -> anyhow::Result<()> {
             if cli.run_s > 0.0 && started.elapsed().as_secs_f64() >= cli.run_s {
                 return anyhow::Ok(());
             }
-            smol::Timer::after(period).await;
+            sleep(period).await;
         }
     };
 
-    executor.spawn(receive).detach();
-    smol::block_on(executor.run(publish))
+    // the receive stream never ends: the publish loop decides when the probe stops
+    rt.block_on(async {
+        use futures::future::{select, Either};
+        match select(std::pin::pin!(publish), std::pin::pin!(receive)).await {
+            Either::Left((result, _)) => result,
+            Either::Right(((), publish)) => publish.await,
+        }
+    })
 }
 
 /// The kinematic report (once a shaft speed is known) and the raw spectrum of a batch,

@@ -15,6 +15,7 @@ use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{ShaftSpeed, VibrationBatch};
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
+use crate::ros::runtime::{runtime, sleep, spawn_spinner};
 
 /// How the generator spoils a message.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -41,6 +42,17 @@ pub enum Spoil {
     SpeedNegative,
 }
 
+/// The bearing fault the synthetic signal carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SignalFault {
+    /// Impulses at BPFI ringing the resonance (the default).
+    InnerRace,
+    /// Impulses at BPFO.
+    OuterRace,
+    /// Noise only (a healthy bearing).
+    None,
+}
+
 /// What to generate.
 #[derive(Debug, Clone, clap::Args)]
 pub struct LoadSpec {
@@ -65,22 +77,38 @@ pub struct LoadSpec {
     /// Stop publishing the speed after this many seconds of signal (0: never).
     #[arg(long, default_value_t = 0.0)]
     pub speed_stops_s: f64,
+    /// The fault in the signal (SKF-6205 at `rpm`).
+    #[arg(long, value_enum, default_value_t = SignalFault::InnerRace)]
+    pub fault: SignalFault,
     /// Spoil every `spoil_every`-th batch (or speed sample) this way.
     #[arg(long, value_enum, default_value_t = Spoil::None)]
     pub spoil: Spoil,
     /// See `spoil`.
     #[arg(long, default_value_t = 4)]
     pub spoil_every: u64,
+    /// Publish each round's channels back to back, as one burst (default: spread evenly
+    /// over the batch period; see docs/reliability.md for what a burst costs).
+    #[arg(long)]
+    pub burst: bool,
 }
 
 /// One second of the synthetic signal of one channel [m/s^2] (looped).
-fn synthetic_second(fs: f64, rpm: f64, seed: u64) -> Vec<f32> {
-    let bpfi_hz = Catalog::builtin()
+fn synthetic_second(fs: f64, rpm: f64, fault: SignalFault, seed: u64) -> Vec<f32> {
+    let lines = Catalog::builtin()
         .get("SKF-6205")
-        .map(|b| fault_frequencies(b, rpm / 60.0).bpfi_hz)
-        .unwrap_or(162.0);
+        .map(|b| fault_frequencies(b, rpm / 60.0))
+        .map_or((162.0, 107.0), |f| (f.bpfi_hz, f.bpfo_hz));
     let n = fs.round().max(1.0) as usize;
-    let ring = synthetic::impulse_train_resonance(n, fs, bpfi_hz, 3000.0, 0.05, 20.0);
+    let rate_hz = match fault {
+        SignalFault::InnerRace => lines.0,
+        SignalFault::OuterRace => lines.1,
+        SignalFault::None => 0.0,
+    };
+    let ring = if rate_hz > 0.0 {
+        synthetic::impulse_train_resonance(n, fs, rate_hz, 3000.0, 0.05, 20.0)
+    } else {
+        vec![0.0; n]
+    };
     let noise = synthetic::white_noise(n, 2.0, seed);
     synthetic::sum(&[&ring, &noise])
         .into_iter()
@@ -127,18 +155,18 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
     )?;
     let speed =
         publisher::<ShaftSpeed>(&mut node, &setup, ros, "shaft_speed", &qos::sensor_data())?;
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
+    let rt = runtime(1)?;
+    spawn_spinner(&rt, &mut node)?;
     announce_ready(&node, "");
 
     let fs = spec.sample_rate;
     let n = spec.batch_size.max(1);
     let signals: Vec<Vec<f32>> = (0..spec.channels)
-        .map(|c| synthetic_second(fs, spec.rpm, c as u64 + 1))
+        .map(|c| synthetic_second(fs, spec.rpm, spec.fault, c as u64 + 1))
         .collect();
     let publish = async {
         // discovery: let the monitor's readers match before the first batch
-        smol::Timer::after(Duration::from_millis(1500)).await;
+        sleep(Duration::from_millis(1500)).await;
         let t0_ns = Time::from(node.time_now()).to_nanos();
         let wall0 = Instant::now();
         let (mut k, mut sent, mut speed_k) = (0_u64, 0_u64, 0_u64);
@@ -152,7 +180,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
             }
             let due = wall0 + Duration::from_secs_f64((t_s + n as f64 / fs) / spec.speedup);
             if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                smol::Timer::after(wait).await;
+                sleep(wait).await;
             }
             let stamp = Time::from_nanos(t0_ns + (t_s * 1e9) as i64);
             while t_s >= next_speed_s && (spec.speed_stops_s <= 0.0 || t_s < spec.speed_stops_s) {
@@ -172,6 +200,15 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
                 }
             }
             for (c, signal) in signals.iter().enumerate() {
+                if !spec.burst && c > 0 {
+                    // channel c leaves c/channels of a batch period after the round's due time
+                    let period_s = n as f64 / fs / spec.speedup;
+                    let at =
+                        due + Duration::from_secs_f64(period_s * c as f64 / signals.len() as f64);
+                    if let Some(wait) = at.checked_duration_since(Instant::now()) {
+                        sleep(wait).await;
+                    }
+                }
                 let start = (k as usize * n) % signal.len().max(1);
                 let samples = (0..n)
                     .map(|i| {
@@ -199,5 +236,5 @@ pub fn run(ros: &RosArgs, domain_id: u16, spec: &LoadSpec) -> anyhow::Result<()>
             k += 1;
         }
     };
-    smol::block_on(executor.run(publish))
+    rt.block_on(publish)
 }

@@ -9,12 +9,14 @@
 //! - [`diagnostics`]: DiagnosticStatus / DiagnosticArray builders for /diagnostics,
 //! - [`node`]: node creation (domain id, name, parameters with a validator, isolation check),
 //! - [`reports`]: FaultSeverity / DiagnosticSpectrum filled from core results,
-//! - [`bag`]: rosbag2 MCAP bags (write, read), [`replay`]: the offline monitor on a bag.
+//! - [`bag`]: rosbag2 MCAP bags (write, read), [`replay`]: the offline monitor on a bag,
+//! - [`runtime`]: the tokio runtime every node shell runs on.
 
 pub mod args;
 pub mod bag;
 pub mod diagnostics;
 pub mod endpoints;
+pub mod lifecycle;
 pub mod loadgen;
 pub mod messages;
 pub mod monitor_node;
@@ -25,5 +27,6 @@ pub mod player;
 pub mod qos;
 pub mod replay;
 pub mod reports;
+pub mod runtime;
 pub mod sim_node;
 pub mod watch;

@@ -21,6 +21,7 @@ use crate::ros::messages::{
 };
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
+use crate::ros::runtime::{runtime, sleep, spawn_spinner};
 
 /// How the bag is played.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,8 +112,8 @@ pub fn run(
         publishers.push(p);
     }
     let clock = publisher::<Clock>(&mut node, &setup, ros, "/clock", &qos::clock())?;
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
+    let rt = runtime(1)?;
+    spawn_spinner(&rt, &mut node)?;
     announce_ready(&node, &format!("messages={}", bag.messages.len()));
     let publish_clock = |ns: u64| {
         let msg = Clock {
@@ -123,7 +124,7 @@ pub fn run(
         }
     };
     let play = async {
-        smol::Timer::after(Duration::from_secs_f64(o.start_delay_s.max(0.0))).await;
+        sleep(Duration::from_secs_f64(o.start_delay_s.max(0.0))).await;
         let Some(first) = bag.messages.first().map(|m| m.log_time_ns) else {
             return anyhow::Ok(());
         };
@@ -142,7 +143,7 @@ pub fn run(
                 if now >= due {
                     break;
                 }
-                smol::Timer::after((due - now).min(tick)).await;
+                sleep((due - now).min(tick)).await;
                 let now = Instant::now();
                 if now < due {
                     publish_clock(bag_at(now).min(m.log_time_ns));
@@ -164,8 +165,8 @@ pub fn run(
             wall0.elapsed().as_secs_f64()
         );
         // let the last samples leave before the participant goes
-        smol::Timer::after(Duration::from_millis(500)).await;
+        sleep(Duration::from_millis(500)).await;
         anyhow::Ok(())
     };
-    smol::block_on(executor.run(play))
+    rt.block_on(play)
 }

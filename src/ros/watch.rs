@@ -16,6 +16,7 @@ use crate::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use crate::ros::messages::FaultSeverity;
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
+use crate::ros::runtime::{runtime, spawn_spinner};
 
 /// Name of a DiagnosticStatus level.
 pub fn level_name(level: u8) -> &'static str {
@@ -69,14 +70,13 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         DIAGNOSTICS_TOPIC,
         &qos::diagnostics(),
     )?;
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
+    let rt = runtime(1)?;
+    spawn_spinner(&rt, &mut node)?;
     let started = Instant::now();
     let summary = Rc::new(RefCell::new(Summary::default()));
-    {
+    let severities = {
         let summary = Rc::clone(&summary);
-        executor
-            .spawn(sev.async_stream().for_each(move |r| {
+        sev.async_stream().for_each(move |r| {
                 if let Ok((m, _)) = r {
                     let t = started.elapsed().as_secs_f64();
                     println!(
@@ -91,13 +91,11 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                     s.last = Some(format!("fault={} level={} rpm={:.1}", m.fault, level_name(m.level), m.shaft_rpm));
                 }
                 futures::future::ready(())
-            }))
-            .detach();
-    }
-    {
+            })
+    };
+    let diagnostics = {
         let summary = Rc::clone(&summary);
-        executor
-            .spawn(diag.async_stream().for_each(move |r| {
+        diag.async_stream().for_each(move |r| {
                 if let Ok((m, _)) = r {
                     let t = started.elapsed().as_secs_f64();
                     for st in m.status.iter().filter(|s| s.name.contains("bearing_monitor") || s.value("expected_bpfi_hz").is_some()) {
@@ -113,18 +111,19 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                             summary.borrow_mut().failures = Some(format!("{} ({}):{note}", st.name, st.hardware_id));
                         }
                         if let Some(p99) = st.value("hop_latency_p99_ms") {
-                            println!("[{t:6.1}s] latency hop_latency_p99_ms={p99} hops={}", st.value("hops").unwrap_or("-"));
+                            let v = |k| st.value(k).unwrap_or("-");
+                            println!("[{t:6.1}s] latency hw={} hop_latency_p50_ms={} hop_latency_p99_ms={p99} hop_latency_max_ms={} hops={}", st.hardware_id, v("hop_latency_p50_ms"), v("hop_latency_max_ms"), v("hops"));
                         }
                         *summary.borrow_mut().levels.entry(level_name(st.level)).or_default() += 1;
                     }
                 }
                 futures::future::ready(())
-            }))
-            .detach();
-    }
-    smol::block_on(executor.run(smol::Timer::after(Duration::from_secs_f64(
-        duration_s.max(0.1),
-    ))));
+            })
+    };
+    rt.block_on(async {
+        let both = futures::future::join(severities, diagnostics);
+        let _ = tokio::time::timeout(Duration::from_secs_f64(duration_s.max(0.1)), both).await;
+    });
     let s = summary.borrow();
     println!(
         "summary: {} fault reports in {:.1} s",

@@ -70,15 +70,20 @@ impl Line {
     }
 }
 
-/// Runs bearing_watch for `duration_s` and parses its lines.
+/// Runs bearing_watch (in /test) for `duration_s` and parses its lines.
 pub fn watch(domain: u16, duration_s: f64) -> Vec<Line> {
+    watch_in("/test", domain, duration_s)
+}
+
+/// Runs bearing_watch in namespace `ns` for `duration_s` and parses its lines.
+pub fn watch_in(ns: &str, domain: u16, duration_s: f64) -> Vec<Line> {
     let out = Command::new(WATCH)
         .args([
             "--duration-s",
             &duration_s.to_string(),
             "--ros-args",
             "-r",
-            "__ns:=/test",
+            &format!("__ns:={ns}"),
         ])
         .env("ROS_DOMAIN_ID", domain.to_string())
         .env("ROS_DISTRO", "jazzy")

@@ -71,7 +71,7 @@ def main():
     check("printer exits 0 after --count 2", run.returncode == 0, run.stderr[-300:])
     check("printer prints FaultSeverity lines", len(sev_lines) >= 2, sev_lines[:1])
     check("printer prints /diagnostics lines of the monitor",
-          diag_lines and all("bearing_monitor: SKF-6205" in ln and "fault=" in ln for ln in diag_lines), diag_lines[:1])
+          diag_lines and all(f"bearing_monitor: {args.ns}/" in ln and "bearing=SKF-6205" in ln and "fault=" in ln for ln in diag_lines), diag_lines[:1])
     severities, spectra = read_json(args.json_file)
     wrong = []
     for ln in sev_lines:

@@ -2,7 +2,7 @@
 """rclpy (Fast DDS) peer of the real nodes: bearing_sim + bearing_monitor under --ns.
 
 Checks: FaultSeverity and DiagnosticSpectrum (raw and envelope, bins bounded) reach rclpy;
-/diagnostics carries the REP-107 status `bearing_monitor: <bearing>` with the keys; the
+/diagnostics carries the REP-107 status `bearing_monitor: <namespace>/<channel>` with the keys; the
 monitor's parameters can be listed and read; setting hop_s over the parameter service
 changes the report rate; an invalid value (hop_s = 0) is refused with the reason; the
 simulator's rpm set over its parameter service moves the monitor's expected BPFI.

@@ -5,25 +5,33 @@
 //! and remapping work. Parameters: see [`params`] and params/monitor.yaml; with
 //! `use_sim_time:=true` the monitor's time (staleness, /diagnostics stamps) is the latest
 //! `/clock` (rosgraph_msgs/Clock, e.g. from `bearing_play`). The logic is [`core`].
+//!
+//! Runtime: tokio (multi-thread) runs the spinner, one task per subscription (decode,
+//! hand to the [`pool`]) and the /diagnostics loop; the hops are analysed on
+//! `analysis_threads` worker threads ([`pool::AnalysisPool`], bounded queues). The node
+//! is built in two steps, [`configure`] (publishers, workers) and [`activate`]
+//! (subscriptions, /diagnostics loop), which the managed variant (`lifecycle: true`,
+//! [`managed`]) drives from the lifecycle_msgs services.
 
 pub mod analysis;
+pub mod clock;
 pub mod core;
 pub mod expectations;
 pub mod hop_report;
+pub mod managed;
 pub mod params;
+pub mod pool;
 
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use futures::StreamExt as _;
-use ros2_client::{Node, ParameterValue, Subscription};
+use ros2_client::{Node, ParameterValue, Publisher, Subscription};
 
 use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::endpoints::{announce_ready, publisher, ready_line, subscription};
-use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::rosgraph_msgs::Clock;
 use crate::ros::messages::sensor_msgs::Imu;
@@ -32,62 +40,139 @@ use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed, Vibrat
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 use crate::ros::reports;
+use crate::ros::runtime::{cores, runtime, sleep, spawn_spinner};
 
-use self::core::MonitorCore;
+use self::clock::MonitorClock;
 use expectations::ExpectationCache;
 use params::{declared, validate, MonitorSettings};
+use pool::{AnalysisPool, Input};
 
-/// The live node's state: the core, the parameter values the services set, and the
-/// node's clock.
-struct State {
-    settings: Arc<Mutex<MonitorSettings>>,
-    core: MonitorCore,
-    started: Instant,
-    /// `use_sim_time`: the latest /clock [ns] (`Some(None)` before the first one);
-    /// `None`: wall clock.
-    sim_clock_ns: Option<Option<i64>>,
-}
+/// Messages a worker's queue holds per shard before the subscription waits (DDS then
+/// sheds from its keep-last history): one round of batches of the shard's channels.
+const SHARD_QUEUE_DEPTH: usize = 32;
 
-impl State {
-    /// The monitor's time [s]: /clock time with `use_sim_time`, else seconds since start.
-    fn now_s(&self) -> f64 {
-        match self.sim_clock_ns {
-            Some(ns) => ns.unwrap_or(0) as f64 * 1e-9,
-            None => self.started.elapsed().as_secs_f64(),
-        }
-    }
-
-    /// The stamp of /diagnostics: /clock time with `use_sim_time` (0 before the first
-    /// /clock, as in rclcpp), else the system time.
-    fn stamp(&self, node: &Node) -> Time {
-        match self.sim_clock_ns {
-            Some(ns) => Time::from_nanos(ns.unwrap_or(0)),
-            None => node.time_now().into(),
-        }
-    }
-
-    /// Picks up parameter sets.
-    fn refresh(&mut self) {
-        if let Ok(s) = self.settings.lock() {
-            self.core.apply_settings(&s);
-        }
+/// The analysis threads `analysis_threads` asks for (0: one per core).
+pub fn analysis_threads(s: &MonitorSettings) -> usize {
+    match s.analysis_threads {
+        0 => cores(),
+        n => n,
     }
 }
 
-/// Runs the monitor node until the process is stopped. `args` are the parsed ROS
-/// arguments; `domain_id` from ROS_DOMAIN_ID. With `json`, every published
-/// FaultSeverity is also printed to stdout as one JSON line
-/// ([`reports::fault_severity_json`]), each DiagnosticSpectrum as a summary line
-/// ([`reports::diagnostic_spectrum_summary_json`]).
-pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
-    let declared = declared();
-    let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
-    setup.warn_ignored_overrides();
-    let start: MonitorSettings = setup.start_settings();
-    let core = MonitorCore::new(start.clone(), ExpectationCache::start())
-        .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
-    let settings = Arc::new(Mutex::new(start.clone()));
-    let (_context, mut node) = setup.create_node(Box::new(validate), apply_to_shared(&settings))?;
+/// The publishers of hop outputs, shared by the analysis workers.
+struct HopPublishers {
+    severity: Publisher<FaultSeverity>,
+    spectrum: Publisher<DiagnosticSpectrum>,
+    json: bool,
+    /// Off while the node is not active (hops still queued then are not published).
+    active: AtomicBool,
+}
+
+impl HopPublishers {
+    fn publish(&self, out: analysis::HopOutput) {
+        if !self.active.load(Ordering::Relaxed) {
+            return;
+        }
+        if self.json {
+            println!("{}", reports::fault_severity_json(&out.severity));
+            for s in &out.spectra {
+                println!("{}", reports::diagnostic_spectrum_summary_json(s));
+            }
+        }
+        if let Err(e) = self.severity.publish(out.severity) {
+            eprintln!("warning: FaultSeverity not sent: {e:?}");
+        }
+        for s in out.spectra {
+            if let Err(e) = self.spectrum.publish(s) {
+                eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
+            }
+        }
+    }
+}
+
+/// What the node was started with: its resolved name, arguments, parameters and clock.
+pub struct Wiring {
+    /// Name, namespace, start parameters.
+    pub setup: NodeSetup,
+    /// The ROS arguments (remaps).
+    pub ros: RosArgs,
+    /// The parameter values the services set.
+    pub settings: Arc<Mutex<MonitorSettings>>,
+    /// use_sim_time.
+    pub sim_time: bool,
+    /// The monitor's clock.
+    pub clock: Arc<MonitorClock>,
+    /// `--json`.
+    pub json: bool,
+    /// The runtime's handle (tasks are spawned on it).
+    pub rt: tokio::runtime::Handle,
+}
+
+/// A configured monitor: its publishers and its analysis workers (no subscriptions).
+pub struct Configured {
+    pool: Arc<AnalysisPool>,
+    hops: Arc<HopPublishers>,
+    diagnostics: Arc<Publisher<DiagnosticArray>>,
+    /// The settings it was configured with.
+    start: MonitorSettings,
+}
+
+/// An active monitor: the subscription tasks and the /diagnostics loop. Dropping it
+/// stops them and deletes the subscriptions.
+pub struct Active {
+    tasks: Vec<tokio::task::JoinHandle<()>>,
+    hops: Arc<HopPublishers>,
+}
+
+impl Drop for Active {
+    fn drop(&mut self) {
+        self.hops.active.store(false, Ordering::Relaxed);
+        for t in &self.tasks {
+            t.abort();
+        }
+    }
+}
+
+/// Creates the publishers and starts the analysis workers with the current parameters.
+pub fn configure(node: &mut Node, w: &Wiring) -> anyhow::Result<Configured> {
+    let start = w
+        .settings
+        .lock()
+        .map(|s| s.clone())
+        .map_err(|_| anyhow::anyhow!("settings lock poisoned"))?;
+    // every channel's hop can fall due at once: keep them all until sent
+    let out_qos = qos::reliable(qos::DEFAULT_DEPTH.max(2 * start.max_channels));
+    let (setup, ros) = (&w.setup, &w.ros);
+    let hops = Arc::new(HopPublishers {
+        severity: publisher(node, setup, ros, "fault_severity", &out_qos)?,
+        spectrum: publisher(node, setup, ros, "spectrum", &out_qos)?,
+        json: w.json,
+        active: AtomicBool::new(false),
+    });
+    let sink = Arc::clone(&hops);
+    let diagnostics = publisher(node, setup, ros, DIAGNOSTICS_TOPIC, &qos::diagnostics())?;
+    let pool = AnalysisPool::start(
+        &start,
+        Arc::clone(&w.settings),
+        &ExpectationCache::start(),
+        analysis_threads(&start),
+        SHARD_QUEUE_DEPTH,
+        Arc::clone(&w.clock),
+        Arc::new(move |out| sink.publish(out)),
+    )
+    .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
+    Ok(Configured {
+        pool: Arc::new(pool),
+        hops,
+        diagnostics: Arc::new(diagnostics),
+        start,
+    })
+}
+
+/// Subscribes to the inputs (and /clock with use_sim_time) and starts the /diagnostics
+/// loop.
+pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<Active> {
+    let (setup, ros, start) = (&w.setup, &w.ros, &c.start);
     // Inputs: keep last `input_queue_depth` (>= the channels sharing the topic, see
     // qos::best_effort); what arrives while the monitor is busy beyond that is shed by
     // DDS and seen as a gap.
@@ -96,189 +181,128 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
     } else {
         qos::best_effort(start.input_queue_depth)
     };
-    // every channel's hop can fall due at once: keep them all until sent
-    let out_qos = qos::reliable(qos::DEFAULT_DEPTH.max(2 * start.max_channels));
-
-    let severity_pub =
-        publisher::<FaultSeverity>(&mut node, &setup, ros, "fault_severity", &out_qos)?;
-    let spectrum_pub =
-        publisher::<DiagnosticSpectrum>(&mut node, &setup, ros, "spectrum", &out_qos)?;
-    let diagnostics_pub = publisher::<DiagnosticArray>(
-        &mut node,
-        &setup,
-        ros,
-        DIAGNOSTICS_TOPIC,
-        &qos::diagnostics(),
-    )?;
-
-    // use_sim_time: our own rosgraph_msgs/Clock subscription (ros2-client's /clock reader
-    // uses builtin_interfaces/Time, which a ROS /clock publisher never matches)
-    let sim_time = setup.parameters.get("use_sim_time") == Some(&ParameterValue::Boolean(true));
-    let clock_sub = if sim_time {
-        Some(subscription::<Clock>(
-            &mut node,
-            &setup,
-            ros,
-            "/clock",
-            &qos::clock(),
-        )?)
-    } else {
-        None
-    };
-    let state = Rc::new(RefCell::new(State {
-        settings,
-        core,
-        started: Instant::now(),
-        sim_clock_ns: sim_time.then_some(None),
-    }));
-    let (mut imu_sub, mut vib_sub, mut f64_sub, mut speed_sub) = (None, None, None, None);
+    let mut tasks = Vec::new();
+    let pool = &c.pool;
     if start.vibration_input == "imu" {
-        imu_sub = Some(subscription::<Imu>(
-            &mut node, &setup, ros, "imu", &input_qos,
-        )?);
+        let sub = subscription::<Imu>(node, setup, ros, "imu", &input_qos)?;
+        tasks.push(spawn_each(&w.rt, sub, "Imu", pool, |m| {
+            Input::Imu(Box::new(m), Instant::now())
+        }));
     } else {
-        vib_sub = Some(subscription::<VibrationBatch>(
-            &mut node,
-            &setup,
-            ros,
-            "vibration",
-            &input_qos,
-        )?);
+        let sub = subscription::<VibrationBatch>(node, setup, ros, "vibration", &input_qos)?;
+        tasks.push(spawn_each(&w.rt, sub, "VibrationBatch", pool, |m| {
+            Input::Vibration(m, Instant::now())
+        }));
     }
     if start.speed_input == "float64" {
-        f64_sub = Some(subscription::<Float64>(
-            &mut node,
-            &setup,
-            ros,
-            "shaft_speed",
-            &input_qos,
-        )?);
+        let sub = subscription::<Float64>(node, setup, ros, "shaft_speed", &input_qos)?;
+        tasks.push(spawn_each(
+            &w.rt,
+            sub,
+            "Float64 speed",
+            pool,
+            Input::SpeedF64,
+        ));
     } else {
-        speed_sub = Some(subscription::<ShaftSpeed>(
-            &mut node,
-            &setup,
-            ros,
-            "shaft_speed",
-            &input_qos,
-        )?);
+        let sub = subscription::<ShaftSpeed>(node, setup, ros, "shaft_speed", &input_qos)?;
+        tasks.push(spawn_each(&w.rt, sub, "ShaftSpeed", pool, Input::Speed));
     }
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
-
-    let publish_hop = {
-        let severity_pub = Rc::new(severity_pub);
-        let spectrum_pub = Rc::new(spectrum_pub);
-        move |out: Option<analysis::HopOutput>| {
-            if let Some(out) = out {
-                if json {
-                    println!("{}", reports::fault_severity_json(&out.severity));
-                    for s in &out.spectra {
-                        println!("{}", reports::diagnostic_spectrum_summary_json(s));
-                    }
-                }
-                if let Err(e) = severity_pub.publish(out.severity) {
-                    eprintln!("warning: FaultSeverity not sent: {e:?}");
-                }
-                for s in out.spectra {
-                    if let Err(e) = spectrum_pub.publish(s) {
-                        eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
-                    }
+    // use_sim_time: our own rosgraph_msgs/Clock subscription (ros2-client's /clock reader
+    // uses builtin_interfaces/Time, which a ROS /clock publisher never matches)
+    if w.sim_time {
+        let sub = subscription::<Clock>(node, setup, ros, "/clock", &qos::clock())?;
+        let clock = Arc::clone(&w.clock);
+        tasks.push(w.rt.spawn(async move {
+            let mut stream = std::pin::pin!(sub.async_stream());
+            while let Some(r) = stream.next().await {
+                if let Ok((m, _)) = r {
+                    clock.set_sim_ns(m.clock.to_nanos());
                 }
             }
-        }
-    };
-
-    // vibration input
-    if let Some(sub) = &imu_sub {
-        let (state, publish_hop) = (Rc::clone(&state), publish_hop.clone());
-        on_each(&executor, sub, "Imu", move |m| {
-            let arrived = Instant::now();
-            let mut s = state.borrow_mut();
-            s.refresh();
-            let now = s.now_s();
-            let out = s.core.on_imu(&m, now, Some(arrived));
-            drop(s);
-            publish_hop(out);
-        });
+        }));
     }
-    if let Some(sub) = &vib_sub {
-        let (state, publish_hop) = (Rc::clone(&state), publish_hop.clone());
-        on_each(&executor, sub, "VibrationBatch", move |m| {
-            let arrived = Instant::now();
-            let mut s = state.borrow_mut();
-            s.refresh();
-            let now = s.now_s();
-            let out = s.core.on_vibration(&m, now, Some(arrived));
-            drop(s);
-            publish_hop(out);
-        });
-    }
-    if let Some(sub) = &clock_sub {
-        let state = Rc::clone(&state);
-        on_each(&executor, sub, "Clock", move |m| {
-            state.borrow_mut().sim_clock_ns = Some(Some(m.clock.to_nanos()));
-        });
-    }
-    // speed input
-    if let Some(sub) = &f64_sub {
-        let state = Rc::clone(&state);
-        on_each(&executor, sub, "Float64 speed", move |m| {
-            let mut s = state.borrow_mut();
-            s.refresh();
-            let now = s.now_s();
-            s.core.on_speed_f64(&m, now);
-        });
-    }
-    if let Some(sub) = &speed_sub {
-        let state = Rc::clone(&state);
-        on_each(&executor, sub, "ShaftSpeed", move |m| {
-            let mut s = state.borrow_mut();
-            let now = s.now_s();
-            s.core.on_shaft_speed(&m, now);
-        });
-    }
-
-    if json {
-        // stdout holds only JSON lines
-        eprintln!("{}", ready_line(&node, ""));
-    } else {
-        announce_ready(&node, "");
-    }
-    let node_name = setup.name.clone();
-    let diagnostics_loop = async {
+use crate::ros::endpoints::{announce_ready, publisher, ready_line, subscription};
         loop {
-            let array = {
-                let mut s = state.borrow_mut();
-                s.refresh();
-                let now = s.now_s();
-                let stamp = s.stamp(&node);
-                s.core.diagnostics(&node_name, stamp, now)
-            };
-            if let Err(e) = diagnostics_pub.publish(array) {
+            let array = pool.diagnostics(&name, &namespace, clock.stamp(), clock.now_s());
+            if let Err(e) = publisher.publish(array) {
                 eprintln!("warning: DiagnosticArray not sent: {e:?}");
             }
-            let rate = state.borrow().core.settings().diagnostics_rate_hz;
-            smol::Timer::after(Duration::from_secs_f64(1.0 / rate.max(1e-3))).await;
+            let rate = settings.lock().map_or(1.0, |s| s.diagnostics_rate_hz);
+            sleep(Duration::from_secs_f64(1.0 / rate.max(1e-3))).await;
         }
-    };
-    smol::block_on(executor.run(diagnostics_loop))
+    }));
+    c.hops.active.store(true, Ordering::Relaxed);
+    Ok(Active {
+        tasks,
+        hops: Arc::clone(&c.hops),
+    })
 }
 
-/// Runs `handle` on the executor for every message of `sub`; a message that does not
-/// decode is reported on stderr (naming `what`) and skipped.
-fn on_each<'a, M: serde::de::DeserializeOwned + 'static>(
-    executor: &smol::LocalExecutor<'a>,
-    sub: &'a Subscription<M>,
+/// Runs the monitor node until the process is stopped. `args` are the parsed ROS
+/// arguments; `domain_id` from ROS_DOMAIN_ID. With `json`, every published
+/// FaultSeverity is also printed to stdout as one JSON line
+/// ([`reports::fault_severity_json`]), each DiagnosticSpectrum as a summary line
+/// ([`reports::diagnostic_spectrum_summary_json`]). With the parameter `lifecycle: true`
+/// the node starts unconfigured and follows the lifecycle services ([`managed`]).
+pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
+    let declared = declared();
+    let setup = NodeSetup::resolve("bearing_monitor", ros, domain_id, &declared, &validate)?;
+    setup.warn_ignored_overrides();
+    let start: MonitorSettings = setup.start_settings();
+    // refuse a bad start-up bearing before any participant exists
+    core::MonitorCore::new(start.clone(), ExpectationCache::blocking())
+        .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
+    let settings = Arc::new(Mutex::new(start.clone()));
+    let (_context, mut node) = setup.create_node(Box::new(validate), apply_to_shared(&settings))?;
+    let rt = runtime(cores().min(2))?;
+    spawn_spinner(&rt, &mut node)?;
+    let sim_time = setup.parameters.get("use_sim_time") == Some(&ParameterValue::Boolean(true));
+    let wiring = Wiring {
+        setup,
+        ros: ros.clone(),
+        settings,
+        sim_time,
+        clock: Arc::new(MonitorClock::new(sim_time)),
+        json,
+        rt: rt.handle().clone(),
+    };
+    if start.lifecycle {
+        return rt.block_on(managed::serve(&mut node, &wiring));
+    }
+    let configured = configure(&mut node, &wiring)?;
+    let _active = activate(&mut node, &wiring, &configured)?;
+    let extra = format!("analysis_threads={}", configured.pool.threads());
+    if json {
+        // stdout holds only JSON lines
+        eprintln!("{}", ready_line(&node, &extra));
+    } else {
+        announce_ready(&node, &extra);
+    }
+    rt.block_on(std::future::pending::<()>());
+    Ok(())
+}
+
+/// Spawns a task that hands every message of `sub`, as `input(m)`, to the pool (waiting
+/// while the worker's queue is full); a message that does not decode is reported on
+/// stderr (naming `what`) and skipped. The subscription lives as long as the task.
+fn spawn_each<M>(
+    rt: &tokio::runtime::Handle,
+    sub: Subscription<M>,
     what: &'static str,
-    mut handle: impl FnMut(M) + 'a,
-) {
-    executor
-        .spawn(sub.async_stream().for_each(move |r| {
+    pool: &Arc<AnalysisPool>,
+    input: impl Fn(M) -> Input + Send + 'static,
+) -> tokio::task::JoinHandle<()>
+where
+    M: serde::de::DeserializeOwned + Send + Sync + 'static,
+{
+    let pool = Arc::clone(pool);
+    rt.spawn(async move {
+        let mut stream = std::pin::pin!(sub.async_stream());
+        while let Some(r) = stream.next().await {
             match r {
-                Ok((m, _)) => handle(m),
+                Ok((m, _)) => pool.dispatch(input(m)).await,
                 Err(e) => eprintln!("warning: bad {what}: {e:?}"),
             }
-            futures::future::ready(())
-        }))
-        .detach();
+        }
+    })
 }

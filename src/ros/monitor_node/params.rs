@@ -43,6 +43,8 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("alarm_raise_hops", Integer(3)),
         ("alarm_clear_hops", Integer(6)),
         ("warn_defect_um", Double(5.0)),
+        ("analysis_threads", Integer(0)),
+        ("lifecycle", Boolean(false)),
     ]
 }
 
@@ -87,6 +89,9 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
             Err(format!("{name} must be 1..=1000, got {n}"))
         }
         ("warn_defect_um", Double(v)) => positive(name, *v, 1e4),
+        ("analysis_threads", Integer(n)) if !(0..=256).contains(n) => Err(format!(
+            "analysis_threads must be 0 (the cores) ..= 256, got {n}"
+        )),
         ("vibration_input", Str(s)) if !VIBRATION_INPUTS.contains(&s.as_str()) => Err(format!(
             "vibration_input must be one of {VIBRATION_INPUTS:?}, got {s:?}"
         )),
@@ -193,6 +198,10 @@ pub struct MonitorSettings {
     pub alarm_clear_hops: u32,
     /// Defect size [um] of the expected lines when no equivalent defect is estimated.
     pub warn_defect_um: f64,
+    /// Analysis worker threads, 0 = one per core (start-up only).
+    pub analysis_threads: usize,
+    /// Start as a managed (lifecycle) node, unconfigured (start-up only).
+    pub lifecycle: bool,
 }
 
 impl Default for MonitorSettings {
@@ -225,6 +234,8 @@ impl Default for MonitorSettings {
             alarm_raise_hops: 3,
             alarm_clear_hops: 6,
             warn_defect_um: 5.0,
+            analysis_threads: 0,
+            lifecycle: false,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
@@ -293,6 +304,8 @@ impl NodeSettings for MonitorSettings {
             ("alarm_raise_hops", Integer(n)) => self.alarm_raise_hops = (*n).clamp(1, 1000) as u32,
             ("alarm_clear_hops", Integer(n)) => self.alarm_clear_hops = (*n).clamp(1, 1000) as u32,
             ("warn_defect_um", Double(v)) => self.warn_defect_um = *v,
+            ("analysis_threads", Integer(n)) => self.analysis_threads = (*n).clamp(0, 256) as usize,
+            ("lifecycle", Boolean(b)) => self.lifecycle = *b,
             _ => {}
         }
     }
@@ -351,6 +364,7 @@ mod tests {
             ("alarm_raise_hops", Integer(0)),
             ("alarm_clear_hops", Integer(5000)),
             ("warn_defect_um", d(0.0)),
+            ("analysis_threads", Integer(-1)),
         ];
         for (name, value) in &refused {
             let reason = validate(name, value).expect_err(name);

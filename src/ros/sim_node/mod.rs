@@ -24,6 +24,7 @@ use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
+use crate::ros::runtime::{runtime, sleep, spawn_spinner};
 
 use params::{declared, validate, SimSettings, START_ONLY};
 use profile::defect_um_at;
@@ -68,8 +69,8 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
     let tacho =
         publisher::<TachometerPulses>(&mut node, &setup, ros, "tacho", &qos::sensor_data())?;
     let mut shaft = shaft::SimulatedShaft::new(start.tacho_pulses_per_rev);
-    let executor = smol::LocalExecutor::new();
-    executor.spawn(node.spinner()?.spin()).detach();
+    let rt = runtime(1)?;
+    spawn_spinner(&rt, &mut node)?;
     announce_ready(&node, "");
 
     let fs = start.sample_rate;
@@ -115,7 +116,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             // pace: leave when the wall clock reaches the batch's last sample
             let due = wall0 + Duration::from_secs_f64(t_sim);
             if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                smol::Timer::after(wait).await;
+                sleep(wait).await;
             }
             if let Err(e) = vibration.publish(batch) {
                 eprintln!("warning: VibrationBatch not sent: {e:?}");
@@ -151,5 +152,5 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             }
         }
     };
-    smol::block_on(executor.run(publish))
+    rt.block_on(publish)
 }
