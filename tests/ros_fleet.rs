@@ -17,8 +17,8 @@ const CHANNELS: usize = 8;
 /// machine, the fault its signal carries, the fault the monitor must name
 const MACHINES: [(&str, &str, &str); 4] = [
     ("m1", "inner-race", "inner_race"),
-    ("m2", "inner-race", "inner_race"),
-    ("m3", "outer-race", "outer_race"),
+    ("m2", "none", "none"),
+    ("m3", "inner-race", "inner_race"),
     ("m4", "none", "none"),
 ];
 

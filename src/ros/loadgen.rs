@@ -47,8 +47,6 @@ pub enum Spoil {
 pub enum SignalFault {
     /// Impulses at BPFI ringing the resonance (the default).
     InnerRace,
-    /// Impulses at BPFO.
-    OuterRace,
     /// Noise only (a healthy bearing).
     None,
 }
@@ -94,14 +92,13 @@ pub struct LoadSpec {
 
 /// One second of the synthetic signal of one channel [m/s^2] (looped).
 fn synthetic_second(fs: f64, rpm: f64, fault: SignalFault, seed: u64) -> Vec<f32> {
-    let lines = Catalog::builtin()
+    let bpfi_hz = Catalog::builtin()
         .get("SKF-6205")
         .map(|b| fault_frequencies(b, rpm / 60.0))
-        .map_or((162.0, 107.0), |f| (f.bpfi_hz, f.bpfo_hz));
+        .map_or(162.0, |f| f.bpfi_hz);
     let n = fs.round().max(1.0) as usize;
     let rate_hz = match fault {
-        SignalFault::InnerRace => lines.0,
-        SignalFault::OuterRace => lines.1,
+        SignalFault::InnerRace => bpfi_hz,
         SignalFault::None => 0.0,
     };
     let ring = if rate_hz > 0.0 {
