@@ -150,20 +150,33 @@ run_json() {
 
 # Scenario "recordings": rclpy publishes real CWRU recordings (VibrationBatch in g at
 # 12 kHz, ShaftSpeed from the file) at real time to a fresh bearing_monitor each.
-run_lifecycle() {
-    local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" sim_pid mon_pid
-    echo "== scenario lifecycle"
-    ROS_DOMAIN_ID=21 "$bin/bearing_monitor" --ros-args --params-file params/monitor.yaml -r __ns:=/managed \
-        -p lifecycle:=true -p use_model:=false > "$OUT/monitor-lc.out" 2> "$OUT/monitor-lc.err" &
-    mon_pid=$!
-    ROS_DOMAIN_ID=21 "$bin/bearing_sim" --duration-s 300 --ros-args --params-file params/sim.yaml -r __ns:=/managed \
-        > "$OUT/sim-lc.out" 2> "$OUT/sim-lc.err" &
-    sim_pid=$!
-    ROS_DOMAIN_ID=21 "$VENV/bin/python" tests/python/lifecycle_interop.py --ns /managed --timeout 30 || status=$?
-    kill "$sim_pid" "$mon_pid" 2>/dev/null || true
-    wait "$sim_pid" "$mon_pid" 2>/dev/null || true
-    grep -h "^error" "$OUT/monitor-lc.err" "$OUT/sim-lc.err" >&2 && status=1
+# with_nodes TAG DOMAIN NS "MONITOR -p ARGS" CMD...: bearing_monitor (params/monitor.yaml and
+# the extra -p arguments) and bearing_sim under NS on DOMAIN, CMD run against them (same
+# domain), both stopped after; fails when CMD fails or a node printed an `error` line.
+with_nodes() {
+    local tag="$1" domain="$2" ns="$3" extra="$4" status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" pids
+    shift 4
+    # shellcheck disable=SC2086  # extra is a list of -p arguments
+    ROS_DOMAIN_ID="$domain" "$bin/bearing_monitor" --ros-args --params-file params/monitor.yaml -r "__ns:=$ns" $extra \
+        > "$OUT/monitor-$tag.out" 2> "$OUT/monitor-$tag.err" &
+    pids=$!
+    ROS_DOMAIN_ID="$domain" "$bin/bearing_sim" --duration-s 300 --ros-args --params-file params/sim.yaml -r "__ns:=$ns" \
+        > "$OUT/sim-$tag.out" 2> "$OUT/sim-$tag.err" &
+    pids="$pids $!"
+    ROS_DOMAIN_ID="$domain" "$@" || status=$?
+    # shellcheck disable=SC2086
+    kill $pids 2>/dev/null || true
+    # shellcheck disable=SC2086
+    wait $pids 2>/dev/null || true
+    grep -h "^error" "$OUT/monitor-$tag.err" "$OUT/sim-$tag.err" >&2 && status=1
     return "$status"
+}
+
+# Scenario "lifecycle": the managed monitor driven from rclpy through lifecycle_msgs.
+run_lifecycle() {
+    echo "== scenario lifecycle"
+    with_nodes lc 21 /managed "-p lifecycle:=true -p use_model:=false" \
+        "$VENV/bin/python" tests/python/lifecycle_interop.py --ns /managed --timeout 30
 }
 
 run_recordings() {
