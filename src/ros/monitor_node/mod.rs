@@ -221,7 +221,10 @@ pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<A
             }
         }));
     }
-use crate::ros::endpoints::{announce_ready, publisher, ready_line, subscription};
+    let (pool, publisher) = (Arc::clone(&c.pool), Arc::clone(&c.diagnostics));
+    let (clock, settings) = (Arc::clone(&w.clock), Arc::clone(&w.settings));
+    let (name, namespace) = (setup.name.clone(), setup.namespace.clone());
+    tasks.push(w.rt.spawn(async move {
         loop {
             let array = pool.diagnostics(&name, &namespace, clock.stamp(), clock.now_s());
             if let Err(e) = publisher.publish(array) {
