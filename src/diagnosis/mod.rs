@@ -29,12 +29,18 @@
 //!    other family, and the fundamental's group present (or at least 3 harmonics).
 //! 7. Greedy explaining-away ([`decision::explain_away`]): the family with the strongest
 //!    harmonic comb explains its physical comb (inner race: all multiples of f_r - FTF and
-//!    +-f_r sidebands; outer race: all multiples of FTF; ball: 2 x BSF +- FTF, odd BSF);
-//!    lines of weaker families on it count half. Sidebands weigh no more than their carrier.
+//!    +-f_r sidebands; outer race: all multiples of FTF and k BPFO +- 1, 2 f_r; ball:
+//!    2 x BSF +- FTF, odd BSF); lines of weaker families on it count 0. Sidebands weigh no
+//!    more than their carrier.
 //! 8. Margin: the second family's score must stay below `max_score_ratio` (0.5) of the best
-//!    (ball and cage: half that, and no other family detected), else `none`.
-//! 9. Paths ([`decision::combine_paths`]): two paths naming different faults -> `none`; a
-//!    fault needs two agreeing paths, or one very strong race-fault path; cage needs all.
+//!    (ball and cage: half that, and no other family detected), else `none`; a cage comb
+//!    with rolling-element lines is `none` (a damaged ball also modulates at FTF).
+//! 9. Paths ([`decision::combine_paths`]): the pre-whitened paths are trusted; two of them
+//!    naming different faults -> `none`; a fault needs two agreeing paths, or one very
+//!    strong race-fault path; the raw path alone only when very strong and the
+//!    pre-whitened paths lean the same way (a comb that vanishes after pre-whitening is
+//!    discrete tones); cage needs all. Every demodulation band starts at 3 x the highest
+//!    searched line. Scoreboard on the labelled dev set: docs/diagnosis-evaluation.md.
 //! 10. Severity (see [`severity`]): ok < 0.5 <= warn < 0.75 <= error.
 
 pub mod config;

@@ -78,12 +78,12 @@ pub struct Case {
 
 /// Why the drive-end channel of the fan-end inner-race records is not a healthy check.
 ///
-/// Measured with `bearing evaluate` (see docs/diagnosis-evaluation.md): in IR014 at all
-/// loads and IR007 at 0 HP the DE channel carries lines at the 6205's BPFI with +-f_r
-/// sidebands, stronger on the DE accelerometer than on the FE one, while the 6203's
-/// BPFI is stronger on FE. A line transmitted from the fan end would sit at the 6203's
-/// BPFI (4.947 f_r), not at 5.415 f_r, and be weaker at DE: the drive-end bearing
-/// installed during that series was itself damaged at the inner race.
+/// Measured with `bearing evaluate` (docs/diagnosis-evaluation.md): in the IR014 files
+/// the DE channel carries the 6205's BPFI with +-f_r sidebands, 14-20 dB stronger on the
+/// DE accelerometer than on the FE one, while the 6203's BPFI is strongest on FE. A line
+/// transmitted from the fan end would sit at the 6203's BPFI (4.947 f_r), not at
+/// 5.415 f_r, and be weaker at DE: the drive-end bearing installed during that series
+/// was itself damaged at the inner race.
 pub const DRIVE_END_DURING_FAN_END_IR: &str =
     "drive-end bearing during the fan-end inner-race series: a second, real inner-race \
      source (6205 BPFI with shaft sidebands, stronger at DE than at FE); not a healthy check";
