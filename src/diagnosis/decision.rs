@@ -203,6 +203,16 @@ pub struct PathVerdict {
     pub reason: String,
 }
 
+/// Significant lines that count for the family (weight > 0): harmonics, or the others.
+fn count_lines(v: &FamilyVerdict, harmonics: bool) -> usize {
+    v.fit
+        .lines
+        .iter()
+        .filter(|l| l.significant && l.weight > 0.0)
+        .filter(|l| matches!(l.kind, LineKind::Harmonic { .. }) == harmonics)
+        .count()
+}
+
 /// Score at which the strength is 1 - 1/e (about four lines just past the threshold).
 pub const STRENGTH_SCALE: f64 = 4.0;
 
@@ -295,10 +305,10 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
         confidence: strength(best.score) * (1.0 - ratio),
         score_ratio: ratio,
         reason: format!(
-            "{} detected: {:.1} harmonics, {:.1} sidebands, score {:.0}",
+            "{} detected: {} harmonics and {} sidebands or supporting lines significant, score {:.0}",
             family.name(),
-            best.harmonics_found,
-            best.sidebands_found,
+            count_lines(best, true),
+            count_lines(best, false),
             best.score
         ),
     }
