@@ -231,8 +231,11 @@ fn replay_of_a_simulated_bag_names_inner_race_the_same_way_twice() {
     let (second, _) = replay_lines(&dir);
     assert!(first.len() >= 5, "{} reports", first.len());
     assert_eq!(first, second, "two replays of one bag differ");
-    // a 4 s simulation: a few hops may say `none`; most name inner race
-    assert_inner_race(&reports, reports.len() / 2 + 1);
+    // a 4 s simulation: the alarm is raised after `alarm_raise_hops` (3) consecutive hops
+    // of accumulated evidence, so the first hops say `none`; most of the rest name inner
+    // race
+    let after_raise = reports.len().saturating_sub(3);
+    assert_inner_race(&reports, after_raise / 2 + 1);
     // stamps are bag time: the end of each window, after the bag's start
     let t0 = 1_700_000_000.0;
     assert!(reports

@@ -6,7 +6,7 @@ use crate::bearing::Catalog;
 use crate::diagnosis::decision::PathSignal;
 use crate::diagnosis::families::LineKind;
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, FaultFamily};
-use crate::evaluation::scoreboard::{fault_name, Figures, TRUTH_ROWS, VERDICT_COLUMNS};
+use crate::evaluation::scoreboard::{Figures, TRUTH_ROWS, VERDICT_COLUMNS};
 use crate::evaluation::{
     parse_manifest, plan, Case, CaseKind, CaseResult, Scoreboard, DRIVE_END_DURING_FAN_END_IR,
 };
@@ -201,7 +201,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
 }
 
 fn verdict_text(r: &CaseResult) -> &'static str {
-    r.verdict.map_or("FAILED", fault_name)
+    r.verdict.map_or("FAILED", Fault::name)
 }
 
 fn outcome(r: &CaseResult) -> &'static str {
@@ -215,12 +215,6 @@ fn outcome(r: &CaseResult) -> &'static str {
 }
 
 fn print_figures(name: &str, f: &Figures) {
-    let recall: Vec<String> = f
-        .recall
-        .iter()
-        .filter(|r| r.total > 0)
-        .map(|r| format!("{} {}/{}", fault_name(r.family), r.right, r.total))
-        .collect();
     println!(
         "{name:<8} fault records {:>2}: right {:>2}, wrong family {}, none {}, failed {} | {} | healthy checks none {}/{}",
         f.fault_records,
@@ -228,7 +222,7 @@ fn print_figures(name: &str, f: &Figures) {
         f.wrong_family,
         f.none,
         f.failed,
-        recall.join(", "),
+        f.recall_text(),
         f.healthy_none,
         f.healthy_checks
     );
@@ -246,7 +240,7 @@ fn print_text(board: &Scoreboard) {
             name,
             r.case.channel,
             r.case.bearing,
-            fault_name(r.case.truth),
+            Fault::name(r.case.truth),
             verdict_text(r),
             r.confidence,
             r.margin,
@@ -263,12 +257,12 @@ fn print_text(board: &Scoreboard) {
     println!("confusion matrix (fault records; rows truth, columns verdict):");
     let mut header = format!("{:<12}", "");
     for c in VERDICT_COLUMNS {
-        header.push_str(&format!("{:>11}", fault_name(c)));
+        header.push_str(&format!("{:>11}", Fault::name(c)));
     }
     header.push_str(&format!("{:>11}", "failed"));
     println!("{header}");
     for (t, row) in TRUTH_ROWS.iter().zip(&board.confusion) {
-        let mut line = format!("{:<12}", fault_name(*t));
+        let mut line = format!("{:<12}", Fault::name(*t));
         for n in row {
             line.push_str(&format!("{n:>11}"));
         }

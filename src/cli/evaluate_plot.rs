@@ -2,7 +2,8 @@
 //! per-record score margin of the truth over the best other family, coloured by outcome.
 
 use super::plot::register_fonts;
-use crate::evaluation::scoreboard::{fault_name, TRUTH_ROWS, VERDICT_COLUMNS};
+use crate::diagnosis::Fault;
+use crate::evaluation::scoreboard::{TRUTH_ROWS, VERDICT_COLUMNS};
 use crate::evaluation::{CaseKind, Scoreboard};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
@@ -35,7 +36,7 @@ where
 {
     let cols: Vec<String> = VERDICT_COLUMNS
         .iter()
-        .map(|c| fault_name(*c).to_string())
+        .map(|c| Fault::name(*c).to_string())
         .chain(std::iter::once("failed".to_string()))
         .collect();
     let (n_cols, n_rows) = (cols.len(), TRUTH_ROWS.len());
@@ -58,7 +59,7 @@ where
             let r = n_rows as f64 - 1.0 - y.round();
             TRUTH_ROWS
                 .get(r as usize)
-                .map_or(String::new(), |t| fault_name(*t).to_string())
+                .map_or(String::new(), |t| Fault::name(*t).to_string())
         })
         .label_style(("sans-serif", 14))
         .draw()?;
@@ -99,17 +100,11 @@ where
 {
     let mut lines = vec!["scoreboard".to_string()];
     let mut add = |name: &str, f: &crate::evaluation::scoreboard::Figures| {
-        let recall: Vec<String> = f
-            .recall
-            .iter()
-            .filter(|r| r.total > 0)
-            .map(|r| format!("{} {}/{}", fault_name(r.family), r.right, r.total))
-            .collect();
         lines.push(format!(
             "{name}: right {}/{}, wrong family {}, none {}",
             f.right, f.fault_records, f.wrong_family, f.none
         ));
-        lines.push(format!("    {}", recall.join(", ")));
+        lines.push(format!("    {}", f.recall_text()));
         if f.healthy_checks > 0 {
             lines.push(format!(
                 "    healthy checks none {}/{}",

@@ -15,6 +15,19 @@ pub enum Fault {
     None,
 }
 
+impl Fault {
+    /// The wire and JSON name: `inner_race`, `outer_race`, `ball`, `cage`, `none`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fault::InnerRace => "inner_race",
+            Fault::OuterRace => "outer_race",
+            Fault::Ball => "ball",
+            Fault::Cage => "cage",
+            Fault::None => "none",
+        }
+    }
+}
+
 impl From<FaultFamily> for Fault {
     fn from(f: FaultFamily) -> Fault {
         match f {

@@ -50,17 +50,6 @@ pub const VERDICT_COLUMNS: [Fault; 5] = [
 /// Truth rows of the confusion matrix.
 pub const TRUTH_ROWS: [Fault; 3] = [Fault::InnerRace, Fault::OuterRace, Fault::Ball];
 
-/// The short name of a verdict (`inner_race`, ..., `none`).
-pub fn fault_name(f: Fault) -> &'static str {
-    match f {
-        Fault::InnerRace => "inner_race",
-        Fault::OuterRace => "outer_race",
-        Fault::Ball => "ball",
-        Fault::Cage => "cage",
-        Fault::None => "none",
-    }
-}
-
 /// Right / total of one family.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Recall {
@@ -80,6 +69,19 @@ pub struct Figures {
     pub recall: Vec<Recall>,
     pub healthy_checks: usize,
     pub healthy_none: usize,
+}
+
+impl Figures {
+    /// `inner_race 20/20, outer_race 22/28, ball 0/13` (families with records only).
+    pub fn recall_text(&self) -> String {
+        let parts: Vec<String> = self
+            .recall
+            .iter()
+            .filter(|r| r.total > 0)
+            .map(|r| format!("{} {}/{}", r.family.name(), r.right, r.total))
+            .collect();
+        parts.join(", ")
+    }
 }
 
 /// The whole scoreboard.

@@ -12,15 +12,9 @@ use crate::ros::reports::MarkedLine;
 
 use super::expectations::{message_line_name, Prediction, HARMONICS, SIDEBANDS};
 
-/// The wire name of a fault family (`FaultSeverity.fault`).
+/// The wire name of a fault family (`FaultSeverity.fault`): [`Fault::name`].
 pub fn fault_name(f: Fault) -> &'static str {
-    match f {
-        Fault::InnerRace => "inner_race",
-        Fault::OuterRace => "outer_race",
-        Fault::Ball => "ball",
-        Fault::Cage => "cage",
-        Fault::None => "none",
-    }
+    f.name()
 }
 
 /// The message's level byte.
