@@ -2,6 +2,9 @@
 #   bearing_monitor --ros-args --params-file params/monitor.yaml [-p name:=value ...]
 # Every value is validated at start-up (a bad one: clear error, exit 1) and on each set
 # over the parameter services (a bad one is refused with the reason).
+# "start-up only": read when the node sets up its endpoints and workers (at start, or at a
+# managed node's configure/activate); a set on a running node is validated and accepted
+# (the monitor does not refuse it, unlike bearing_sim) but changes nothing until then.
 /**:
   ros__parameters:
     bearing: "SKF-6205"             # catalog id of the monitored bearing (params/bearings.yaml)
