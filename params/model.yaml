@@ -13,9 +13,9 @@ config:
     radial_load_n: 50.0     # the article's test load, along +y
   rotor:
     mass_kg: 1.0            # OURS: inner race + shaft share; puts the contact modes at ~0.5-2 kHz
-    damping_n_s_m: 400.0    # OURS: ~5 % of critical on the ~1 kHz contact mode at 50 N
+    damping_n_s_m: 400.0    # OURS: c / (2 m omega) = 3 % of critical on a 1 kHz contact mode (5 % at 640 Hz)
     imbalance_kg_m: 1.0e-5  # OURS: m_u e = 10 g mm (a well balanced small rotor)
-  ball_damping_n_s_m: 20.0  # OURS: ~5 % of critical on the ~20-60 kHz ball radial modes
+  ball_damping_n_s_m: 20.0  # OURS: c_b / (2 m_b omega) = 4 % (20 kHz) to 1.3 % (60 kHz) of critical on the ball radial modes (m_b = 2.06 g, 5/16 in ball)
   diametral_clearance_m: null   # null: the bearing's catalog value
   defect: null              # healthy; `bearing simulate --defect-um` fills in defect_defaults
   housing: null             # off; `housing_defaults` below when switched on
@@ -40,7 +40,7 @@ config:
 # the two models use different methods.
 integrator_defaults:
   full:
-    # The ball modes (20-60 kHz, ~5 % damped) hold the step near 1e-5 s: RK4 is stable
+    # The ball modes (20-60 kHz, 1-4 % damped) hold the step near 1e-5 s: RK4 is stable
     # to h omega = 2.9 at 4 evaluations a step, DOPRI5 to 2.4 at 6.
     method: rk43
     rtol: 3.0e-6
