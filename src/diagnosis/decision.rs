@@ -555,4 +555,50 @@ mod tests {
         ];
         assert_eq!(combine_paths(&p).0, Fault::InnerRace);
     }
+
+    #[test]
+    fn a_path_reason_counts_significant_lines_as_integers() {
+        use super::super::search::{FamilyFit, LineResult};
+        let line = |kind: LineKind, weight: f64| LineResult {
+            label: String::new(),
+            kind,
+            expected_hz: 100.0,
+            found_hz: 100.0,
+            ratio: 50.0,
+            snr_db: 17.0,
+            amplitude: 1.0,
+            floor_amplitude: 0.1,
+            significant: true,
+            weight,
+            bin: 0,
+        };
+        let fit = FamilyFit {
+            family: FaultFamily::OuterRace,
+            expected_hz: 100.0,
+            fitted_hz: 100.0,
+            slip: 1.0,
+            lines: vec![
+                line(LineKind::Harmonic { h: 1 }, 1.0),
+                line(LineKind::Harmonic { h: 2 }, 1.0),
+                line(LineKind::Harmonic { h: 3 }, 0.0),
+                line(LineKind::Sideband { h: 1, m: 1 }, 0.5),
+            ],
+        };
+        let v = FamilyVerdict {
+            fit,
+            score: 6.0,
+            harmonic_score: 5.0,
+            harmonics_found: 2.0,
+            sidebands_found: 0.5,
+            detected: true,
+        };
+        let p = classify_path(&[v], 0.5);
+        assert_eq!(p.fault, Fault::OuterRace);
+        assert!(
+            p.reason.contains("2 harmonics and 1 sidebands"),
+            "{}",
+            p.reason
+        );
+        assert!(!p.reason.contains(".0 "), "{}", p.reason);
+    }
 }
