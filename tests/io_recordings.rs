@@ -78,8 +78,10 @@ fn every_manifest_recording_reads_with_its_lengths_speed_and_rate() {
         };
         let ch = rec.channel(Some(primary)).unwrap_or_else(|e| panic!("{e}"));
         check_signal(&rec, ch, entry.n_samples);
-        // All signals of one CWRU record are sampled together: same length.
-        for other in &rec.channels {
+        // All accelerometer signals of one CWRU record (`X<nnn>_DE_time`, `_FE_time`,
+        // `_BA_time`) are sampled together: same length. Some fan-end files carry other
+        // numeric variables too (e.g. `i`), which are no signals.
+        for other in rec.channels.iter().filter(|c| c.name.ends_with("_time")) {
             check_signal(&rec, other, entry.n_samples);
         }
     }
