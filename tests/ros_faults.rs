@@ -168,10 +168,24 @@ fn monitor_killed_and_restarted_comes_back_with_its_parameters() {
         "{} reports after the restart: {lines:?}",
         after.len()
     );
-    let named = diagnostics(&lines)
-        .into_iter()
-        .filter(|l| l.t_s > restarted_s)
-        .any(|l| l.text.contains("SKF-6203"));
+    // The bearing parameter shows in the reports' BPFI: the SKF-6203's, not the default
+    // SKF-6205's (the status names carry namespace and channel, not the bearing).
+    let b6203 = bearing_monitor::bearing::Catalog::builtin()
+        .get("SKF-6203")
+        .expect("catalog")
+        .clone();
+    let named = after.iter().all(|l| {
+        let rpm: f64 = l
+            .field("rpm")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN);
+        let bpfi: f64 = l
+            .field("bpfi_hz")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN);
+        let want = bearing_monitor::bearing::fault_frequencies(&b6203, rpm / 60.0).bpfi_hz;
+        (bpfi - want).abs() < 0.02
+    });
     assert!(
         named,
         "the restarted monitor lost its bearing parameter: {lines:?}"
