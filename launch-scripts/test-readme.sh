@@ -26,7 +26,9 @@ fi
 
 pids=()
 cleanup() {
-    for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+    # each background command runs in its own process group (setsid): end the group,
+    # so the nodes that netns-run.sh starts end with it
+    for p in "${pids[@]}"; do kill -- "-$p" 2>/dev/null || true; done
     wait 2>/dev/null || true
     ip netns delete "$ns" 2>/dev/null || true
 }
@@ -51,7 +53,7 @@ for c in "${commands[@]}"; do
             eval "$c" >"$watch_out" 2>"$log/watch.err"
             ;;
         *)
-            eval "$c" >"$log/bg-${#pids[@]}.log" 2>&1 &
+            setsid bash -c "$c" >"$log/bg-${#pids[@]}.log" 2>&1 &
             pids+=($!)
             sleep 2
             ;;
@@ -70,7 +72,7 @@ if [[ -z "$reports" || "$reports" -lt 5 ]]; then
     echo "test-readme: bearing_watch saw ${reports:-no} fault reports (want >= 5); logs in $log" >&2
     exit 1
 fi
-for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+for p in "${pids[@]}"; do kill -- "-$p" 2>/dev/null || true; done
 wait 2>/dev/null || true
 pids=()
 if [[ -n "$delete" ]]; then
