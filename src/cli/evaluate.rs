@@ -10,7 +10,7 @@ use crate::evaluation::scoreboard::{Figures, TRUTH_ROWS, VERDICT_COLUMNS};
 use crate::evaluation::{
     parse_manifest, plan, Case, CaseKind, CaseResult, Scoreboard, DRIVE_END_DURING_FAN_END_IR,
 };
-use crate::io::read_recording;
+use crate::io::{read_recording, Recording};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -75,19 +75,22 @@ pub fn evaluate(manifest: &Path, only: Option<&str>, threads: usize) -> Result<S
 
 /// Diagnose one case's channel of its recording (the file's rate, speed and unit).
 pub fn diagnose_case(folder: &Path, case: &Case) -> Result<Diagnosis> {
-    let path = folder.join(&case.path);
-    let rec = read_recording(&path)?;
-    let channel = rec.channel(Some(case.channel))?;
+    let rec = read_recording(folder.join(&case.path))?;
+    diagnose_channel(&rec, case.channel, case.bearing)
+}
+
+/// Diagnose `channel` of a recording read once, as catalog bearing `bearing`.
+fn diagnose_channel(rec: &Recording, channel: &str, bearing: &str) -> Result<Diagnosis> {
+    let path = rec.source.display();
+    let signal = rec.channel(Some(channel))?;
     let fs = rec
         .sample_rate_hz
-        .with_context(|| format!("{}: no sample rate", path.display()))?;
-    let rpm = rec
-        .rpm
-        .with_context(|| format!("{}: no shaft speed", path.display()))?;
-    let bearing = Catalog::builtin().get(case.bearing)?;
-    let unit = channel.unit.unwrap_or(diagnosis::Unit::G);
+        .with_context(|| format!("{path}: no sample rate"))?;
+    let rpm = rec.rpm.with_context(|| format!("{path}: no shaft speed"))?;
+    let bearing = Catalog::builtin().get(bearing)?;
+    let unit = signal.unit.unwrap_or(diagnosis::Unit::G);
     Ok(diagnosis::analyze(
-        &channel.samples,
+        &signal.samples,
         fs,
         unit,
         rpm / 60.0,
@@ -110,19 +113,16 @@ fn bpfi_snr_db(d: &Diagnosis) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// For an investigated drive-end channel: where each bearing's BPFI is strongest. A
-/// line transmitted from one end is weaker at the other; two sources, one at each end,
-/// show each bearing's BPFI strongest on its own accelerometer.
-fn localisation(folder: &Path, case: &Case) -> Result<String> {
-    let snr = |channel: &'static str, bearing: &'static str| -> Result<f64> {
-        let probe = Case {
-            channel,
-            bearing,
-            ..case.clone()
-        };
-        Ok(bpfi_snr_db(&diagnose_case(folder, &probe)?))
+/// For an investigated drive-end channel (`de_6205`: its own diagnosis, DE as SKF-6205):
+/// where each bearing's BPFI is strongest. A line transmitted from one end is weaker at
+/// the other; two sources, one at each end, show each bearing's BPFI strongest on its own
+/// accelerometer.
+fn localisation(rec: &Recording, de_6205: &Diagnosis) -> Result<String> {
+    let snr = |channel, bearing| -> Result<f64> {
+        Ok(bpfi_snr_db(&diagnose_channel(rec, channel, bearing)?))
     };
-    let (de_6205, fe_6205) = (snr("DE", "SKF-6205")?, snr("FE", "SKF-6205")?);
+    let de_6205 = bpfi_snr_db(de_6205);
+    let fe_6205 = snr("FE", "SKF-6205")?;
     let (fe_6203, de_6203) = (snr("FE", "SKF-6203")?, snr("DE", "SKF-6203")?);
     Ok(format!(
         "1xBPFI over floor: 6205 (drive end) DE {de_6205:.1} dB, FE {fe_6205:.1} dB; \
@@ -131,10 +131,16 @@ fn localisation(folder: &Path, case: &Case) -> Result<String> {
 }
 
 fn run_case(folder: &Path, case: &Case) -> CaseResult {
-    let note = (case.kind == CaseKind::Investigate)
-        .then(|| localisation(folder, case).unwrap_or_else(|e| format!("{e:#}")));
-    match diagnose_case(folder, case) {
-        Ok(d) => CaseResult {
+    let diagnosed = read_recording(folder.join(&case.path))
+        .map_err(anyhow::Error::from)
+        .and_then(|rec| {
+            let d = diagnose_channel(&rec, case.channel, case.bearing)?;
+            let note = (case.kind == CaseKind::Investigate)
+                .then(|| localisation(&rec, &d).unwrap_or_else(|e| format!("{e:#}")));
+            Ok((d, note))
+        });
+    match diagnosed {
+        Ok((d, note)) => CaseResult {
             note,
             case: case.clone(),
             verdict: Some(d.fault),
@@ -149,7 +155,7 @@ fn run_case(folder: &Path, case: &Case) -> CaseResult {
             error: None,
         },
         Err(e) => CaseResult {
-            note,
+            note: None,
             case: case.clone(),
             verdict: None,
             confidence: 0.0,
