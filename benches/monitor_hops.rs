@@ -13,6 +13,11 @@
 //!    sensors), -> hops analysed vs expected and the hop latency (batch handed to the
 //!    pool -> messages built, queueing included) p50 / p99 / max.
 //!
+//! Each for the analysis modes in BENCH_MODES (default "plain,orders,estimate"): `plain`
+//! the defaults (constant speed: no order tracking), `orders` every hop resampled to
+//! constant shaft angle (`order_tracking: always`), `estimate` the speed also estimated
+//! from the vibration on every hop (`nominal_rpm: 1800`), `orders+estimate` both.
+//!
 //! Run: `cargo bench --bench monitor_hops` or launch-scripts/bench-monitor.sh.
 
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -142,6 +147,10 @@ fn main() -> anyhow::Result<()> {
         .split(',')
         .filter_map(|t| t.trim().parse().ok())
         .collect();
+    let modes: Vec<String> = env("BENCH_MODES", "plain,orders,estimate".to_string())
+        .split(',')
+        .map(|m| m.trim().to_string())
+        .collect();
     let sim_settings = SimSettings {
         defect_um: 5.0,
         ..SimSettings::default()
@@ -162,10 +171,11 @@ fn main() -> anyhow::Result<()> {
         rpm: sim_settings.rpm,
     };
     let signal_s = (n_batches * batch) as f64 / fs;
-    let settings = MonitorSettings {
+    let base = MonitorSettings {
         max_channels: channels.max(1),
         ..MonitorSettings::default()
     };
+    let settings = &base;
     let cache = ExpectationCache::start();
     // let the model prediction for this bin land first (it is off the receive path anyway)
     while cache
@@ -187,7 +197,17 @@ fn main() -> anyhow::Result<()> {
         bearing_monitor::ros::runtime::cores()
     );
 
-    for &t in &threads {
+    for (mode, &t) in modes
+        .iter()
+        .flat_map(|m| threads.iter().map(move |t| (m, t)))
+    {
+        let mut settings = base.clone();
+        if mode.contains("orders") {
+            settings.order_tracking = "always".into();
+        }
+        if mode.contains("estimate") {
+            settings.nominal_rpm = 1800.0;
+        }
         // 1. throughput
         let tp_channels = channels.clamp(1, 32);
         let s = seen(tp_channels, n_batches);
@@ -204,7 +224,7 @@ fn main() -> anyhow::Result<()> {
         wait_for(&s, expected, Duration::from_secs(600));
         let busy_s = started.elapsed().as_secs_f64();
         println!(
-            "threads={t} throughput: {tp_channels} channels x {signal_s:.1} s in {busy_s:.2} s, hops {}/{expected} -> {:.1} channels of 25.6 kHz sustained",
+            "mode={mode} threads={t} throughput: {tp_channels} channels x {signal_s:.1} s in {busy_s:.2} s, hops {}/{expected} -> {:.1} channels of 25.6 kHz sustained",
             s.hops.load(Ordering::Relaxed),
             tp_channels as f64 * signal_s / busy_s
         );
@@ -246,7 +266,7 @@ fn main() -> anyhow::Result<()> {
         };
         let hops = s.hops.load(Ordering::Relaxed);
         println!(
-            "threads={t} real time: {channels} channels, hops {hops}/{expected} ({} dropped), hop latency [ms] p50 {:.2} p99 {:.2} max {:.2}, finished {:.2} s after the last batch was due",
+            "mode={mode} threads={t} real time: {channels} channels, hops {hops}/{expected} ({} dropped), hop latency [ms] p50 {:.2} p99 {:.2} max {:.2}, finished {:.2} s after the last batch was due",
             expected.saturating_sub(hops),
             q(0.5),
             q(0.99),

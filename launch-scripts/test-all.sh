@@ -40,7 +40,10 @@ python3 tests/python/check_launch_files.py
 echo "== demo (launch-scripts/demo.sh --debug --duration-s 12)"
 demo_out=$(launch-scripts/demo.sh --debug --duration-s 12)
 echo "$demo_out" | tail -n 8
-echo "$demo_out" | grep -q "^summary: fault inner_race" || { echo "demo: no inner_race report" >&2; exit 1; }
+# the demo's goal: inner_race on every report after the first 10 s
+since=$(echo "$demo_out" | sed -n 's/^summary: fault inner_race on every report since \([0-9.]*\) s.*/\1/p')
+[[ -n "$since" ]] && awk -v s="$since" 'BEGIN { exit !(s <= 10) }' \
+    || { echo "demo: not inner_race on every report after 10 s" >&2; exit 1; }
 
 echo "== the README's by-hand ROS commands, pasted in order (launch-scripts/test-readme.sh)"
 cargo build --release --quiet --bins

@@ -18,8 +18,26 @@
     vibration_input: "vibration_batch"  # vibration_batch (topic `vibration`) | imu (sensor_msgs/Imu on `imu`); start-up only
     imu_axis: "z"                   # x | y | z: linear_acceleration axis read from Imu
     imu_batch_size: 256             # Imu samples per batch (rate estimated from the stamps), 16..65536
-    speed_input: "shaft_speed"      # shaft_speed (ShaftSpeed) | float64 (std_msgs/Float64 with speed_unit); start-up only
+    # speed_input, start-up only; every speed is checked (NaN, negative, absurd, jumps) and
+    # a window's speed is the mean of its profile:
+    #   shaft_speed: ShaftSpeed on `shaft_speed`, linear between the samples' stamps (stamp 0: held)
+    #   float64:     std_msgs/Float64 on `shaft_speed` in speed_unit, held until the next
+    #   joint_state: sensor_msgs/JointState on `joint_states`, |velocity| [rad/s] of speed_joint
+    #   tacho:       TachometerPulses on `tacho`, pulse times -> speed (as tachorpm: missed
+    #                and spurious pulses repaired), each window's profile from its pulses
+    #   estimate:    no speed topic: each window's speed from its own vibration (needs nominal_rpm)
+    speed_input: "shaft_speed"
     speed_unit: "rpm"               # unit of a Float64 speed: rpm | rad/s | Hz
+    speed_joint: ""                 # JointState joint whose velocity is the shaft speed; "" = the first with a velocity
+    nominal_rpm: 0.0                # nameplate speed [r/min]: > 0 estimates the speed from the vibration on every hop
+                                    # (shaft harmonics of the last 2 s, mains lines excluded; none before 2 s have
+                                    # arrived), published on `speed_estimate` (ShaftSpeed)
+                                    # and in /diagnostics next to the measured speed; 0 = no estimate; 0..1e5
+    speed_search_fraction: 0.15     # estimate searched within nominal_rpm x (1 +- this) on every hop; 0 < x < 0.5
+    order_tracking: "auto"          # auto | always | off: analyse a window resampled to constant shaft angle (in orders)
+                                    # when its speed varies by more than order_tracking_speed_change (auto) or always;
+                                    # the evidence of such hops is not restarted by speed changes
+    order_tracking_speed_change: 0.02  # (max - min) / mean speed within a window above which `auto` tracks orders, 0 < x <= 1
     load_n: 50.0                    # radial load for the model prediction [N], 0 < x <= 1e6
     use_model: true                 # predict the defect curve with the model (worker thread); false = kinematics only
     model_speed_bin_rpm: 30.0       # speed bin of the prediction cache [r/min], 0 < x <= 1e4

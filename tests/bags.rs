@@ -356,24 +356,13 @@ fn cwru_105_bag_keeps_the_samples_and_replays_as_inner_race() {
     let path = common::recording_path("cwru/12k_Drive_End_IR007_0_105.mat");
     let tmp = TempDir::new("105");
     let dir = tmp.0.join("b105");
-    let args = WriteArgs {
-        recording: Some(path.clone()),
-        sim: false,
-        out: dir.clone(),
-        bearing: "SKF-6205".into(),
-        channel: Some("DE".into()),
-        rpm: None,
-        fs: None,
-        batch: 1000,
-        frame_id: None,
-        speed_rate_hz: 10.0,
-        start_s: Some(1_700_000_000.0),
-        duration_s: 10.0,
-        defect_um: 0.0,
-        load_n: 50.0,
-        seed: 1,
-        repeat: 1,
-    };
+    let args = common::recording_bag_args(
+        "cwru/12k_Drive_End_IR007_0_105.mat",
+        "SKF-6205",
+        "DE",
+        &dir,
+        1000,
+    );
     write(&args).unwrap();
     let rec = bearing_monitor::io::read_recording(&path).unwrap();
     let de = rec.channel(Some("DE")).unwrap();

@@ -28,7 +28,7 @@ fn at_least(what: &str, got: usize, floor: usize) {
 fn the_dev_set_scoreboard_holds_its_floors() {
     let manifest = common::data_dir().join("MANIFEST.tsv");
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let board = evaluate(&manifest, None, threads).unwrap_or_else(|e| panic!("{e:#}"));
+    let board = evaluate(&manifest, None, threads, 1.0).unwrap_or_else(|e| panic!("{e:#}"));
     for r in &board.results {
         assert!(
             r.error.is_none(),
@@ -79,4 +79,29 @@ fn the_dev_set_scoreboard_holds_its_floors() {
         .note
         .as_deref()
         .is_some_and(|n| n.contains("6205 (drive end) DE"))));
+}
+
+/// A speed input 1 % off (a drive's set point, a file's nominal rpm): the diagnosis
+/// refines the speed from the shaft harmonics, so no family changes and no record is
+/// lost beyond one (measured: 41-42 right, 0 wrong at x0.98..x1.02; without the
+/// refinement x0.995 named fan-end IR021 0 HP outer race).
+#[test]
+#[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
+fn the_dev_set_scoreboard_holds_with_the_speed_one_percent_off() {
+    let manifest = common::data_dir().join("MANIFEST.tsv");
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    for scale in [0.99, 1.01] {
+        let board = evaluate(&manifest, None, threads, scale).unwrap_or_else(|e| panic!("{e:#}"));
+        let all = &board.all;
+        eprintln!(
+            "rpm x{scale}: right {} wrong {} healthy none {}/{}",
+            all.right, all.wrong_family, all.healthy_none, all.healthy_checks
+        );
+        assert_eq!(all.wrong_family, 0, "rpm x{scale}: wrong families");
+        assert_eq!(
+            all.healthy_none, all.healthy_checks,
+            "rpm x{scale}: healthy checks not `none`"
+        );
+        at_least(&format!("rpm x{scale}: all right"), all.right, 41);
+    }
 }

@@ -160,10 +160,11 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
             ));
         }
     }
-    // Floor, not target: measured 13 of 62 records where the accumulated verdict (1 s
-    // windows averaged) and the whole-record diagnosis part (mostly fan-end ball and weak
-    // outer-race records; IR014 1/2 HP end `outer_race`, OR007@12 2 HP ends `inner_race`).
-    // The goal is 0; a change that makes more records disagree fails here.
+    // Floor, not target: measured 6 of 62 records where the accumulated verdict (1 s
+    // windows averaged) and the whole-record diagnosis part (docs/diagnosis-evaluation.md,
+    // "The monitor's verdict"): fan-end ball records that turn inner race on the second
+    // pass, OR007@12 2 HP ending inner race, OR007@3 2 HP never outer race. The goal is 0;
+    // a change that makes more records disagree fails here.
     eprintln!(
         "{} of {} records disagree:\n{}",
         failures.len(),
@@ -171,7 +172,7 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
         failures.join("\n")
     );
     assert!(
-        failures.len() <= 13,
+        failures.len() <= 6,
         "{} of {} records:\n{}",
         failures.len(),
         all.len(),
@@ -295,10 +296,20 @@ fn value<'a>(status: &'a DiagnosticStatus, key: &str) -> &'a str {
 /// given ones), into a monitor with default parameters: the hops, the evidence restarts
 /// and the last status message.
 fn run_sim(s: &SimSettings, duration_s: f64) -> (Vec<Hop>, u64, String) {
+    let (hops, status) = run_sim_with(s, duration_s, MonitorSettings::default());
+    let restarts = value(&status, "evidence_restarts").parse().unwrap_or(0);
+    (hops, restarts, status.message.clone())
+}
+
+/// [`run_sim`] into a monitor with `monitor`: the hops and the last status.
+fn run_sim_with(
+    s: &SimSettings,
+    duration_s: f64,
+    monitor: MonitorSettings,
+) -> (Vec<Hop>, DiagnosticStatus) {
     let bearing = Catalog::builtin().get(&s.bearing).unwrap().clone();
     let mut sim = Simulation::new(&bearing, &model_config(s)).unwrap();
-    let mut core =
-        MonitorCore::new(MonitorSettings::default(), ExpectationCache::blocking()).unwrap();
+    let mut core = MonitorCore::new(monitor, ExpectationCache::blocking()).unwrap();
     let fs = s.sample_rate;
     let (mut t, mut rpm_now) = (0.0, s.rpm);
     let mut hops = Vec::new();
@@ -340,15 +351,14 @@ fn run_sim(s: &SimSettings, duration_s: f64) -> (Vec<Hop>, u64, String) {
         }
     }
     let d = core.diagnostics("m", Time::default(), START_S + t);
-    let status = &d.status[0];
+    let status = d.status[0].clone();
     if std::env::var_os("VERDICT_DEBUG").is_some() {
         eprintln!("{status:?}");
         for h in &hops {
             eprintln!("{h:?}");
         }
     }
-    let restarts = value(status, "evidence_restarts").parse().unwrap_or(0);
-    (hops, restarts, status.message.clone())
+    (hops, status)
 }
 
 #[test]
@@ -378,19 +388,60 @@ fn demo_inner_race_after_ten_seconds_and_healthy_none_on_every_hop() {
     );
 }
 
-#[test]
-fn a_speed_step_restarts_the_evidence_and_the_verdict_returns_within_the_accumulation_time() {
-    // 1797 r/min, then 1700 (a 5 % step: beyond evidence_speed_jump), then 1797 again
-    let steps = SimSettings {
+/// The simulator with a 5 um inner-race defect at 1797 r/min, 1700 after 25 s, 1797 after 50 s.
+fn speed_steps() -> SimSettings {
+    SimSettings {
         defect_um: 5.0,
         profile: SpeedProfile::Steps,
         rpm: 1797.0,
         rpm_end: 1700.0,
         profile_period_s: 25.0,
         ..SimSettings::default()
+    }
+}
+
+#[test]
+fn a_speed_step_is_analysed_in_orders_and_the_verdict_holds_through_it() {
+    // 1797 r/min, then 1700 (5 %), then 1797 again: the windows holding a step vary by
+    // more than order_tracking_speed_change, are resampled to constant shaft angle, and
+    // the evidence (in orders) goes on through them: inner race on every hop after 10 s
+    let steps = speed_steps();
+    let (hops, status) = run_sim_with(&steps, 75.0, MonitorSettings::default());
+    let tracked: u64 = value(&status, "order_tracked_hops").parse().unwrap();
+    eprintln!(
+        "{tracked} hops in orders, {} evidence restarts",
+        value(&status, "evidence_restarts")
+    );
+    // each step lies inside one window (the next starts at the step's speed sample)
+    assert!(
+        tracked >= 2,
+        "the step windows were not order-tracked: {tracked}"
+    );
+    assert!(
+        tracked <= 6,
+        "constant-speed windows were order-tracked: {tracked}"
+    );
+    assert_eq!(value(&status, "evidence_restarts"), "0", "{status:?}");
+    let late: Vec<&Hop> = hops.iter().filter(|h| h.t > 10.0).collect();
+    assert!(late.len() > 120, "{} hops", late.len());
+    assert!(late.iter().all(|h| h.fault == "inner_race"), "{late:?}");
+}
+
+#[test]
+fn without_order_tracking_a_speed_step_restarts_the_evidence_and_the_verdict_returns() {
+    // 1797 r/min, then 1700 (5 %), then 1797 again; the measured speed is interpolated
+    // across the step, so the window means change by ~2.7 % a hop: evidence_speed_jump
+    // 0.02 restarts on them
+    let steps = speed_steps();
+    let monitor = MonitorSettings {
+        order_tracking: "off".into(),
+        evidence_speed_jump: 0.02,
+        ..MonitorSettings::default()
     };
-    let evidence_time_s = MonitorSettings::default().evidence_time_s;
-    let (hops, restarts, _) = run_sim(&steps, 75.0);
+    let evidence_time_s = monitor.evidence_time_s;
+    let (hops, status) = run_sim_with(&steps, 75.0, monitor);
+    let restarts: u64 = value(&status, "evidence_restarts").parse().unwrap();
+    assert_eq!(value(&status, "order_tracked_hops"), "0");
     assert!(
         restarts >= 2,
         "the steps did not restart the evidence: {restarts}"
@@ -400,8 +451,8 @@ fn a_speed_step_restarts_the_evidence_and_the_verdict_returns_within_the_accumul
             .iter()
             .filter(|h| h.t > step_s && h.t <= step_s + 25.0)
             .collect();
-        // restarted: the first hop after the step averages one window
-        assert!(after.first().is_some_and(|h| h.averages < 2.0), "{after:?}");
+        // restarted: a hop just after the step averages one window
+        assert!(after.iter().take(3).any(|h| h.averages < 2.0), "{after:?}");
         let back = after
             .iter()
             .position(|h| h.evidence_fault == "inner_race")

@@ -9,6 +9,8 @@
 //!   many bins; in orders it is one line.
 //! - The pulses give the speed to 0.1 %, and the same verdicts as ShaftSpeed.
 
+mod common;
+
 use bearing_monitor::bearing::{Catalog, FaultOrders};
 use bearing_monitor::diagnosis::{analyze_order_tracked, AnalysisConfig, Fault, Unit};
 use bearing_monitor::dsp::envelope_spectrum;
@@ -16,18 +18,9 @@ use bearing_monitor::dsp::order_tracking::{
     envelope_order_spectrum, profile_from_pulses, SpeedProfile,
 };
 use bearing_monitor::dsp::Spectrum;
-use bearing_monitor::model::Simulation;
-use bearing_monitor::ros::sim_node::model_config;
-use bearing_monitor::ros::sim_node::params::SimSettings;
-use bearing_monitor::ros::sim_node::shaft::SimulatedShaft;
+use common::run_up::{run_up_rpm, simulate_run_up as simulate, FS, RAMP_S as DURATION_S};
 
-const FS: f64 = 25_600.0;
-const DURATION_S: f64 = 10.0;
 const WINDOW_S: f64 = 1.0;
-
-fn run_up_rpm(t: f64) -> f64 {
-    600.0 + (1800.0 - 600.0) * (t / DURATION_S).clamp(0.0, 1.0)
-}
 
 struct RunUp {
     samples: Vec<f64>,
@@ -37,23 +30,10 @@ struct RunUp {
 }
 
 fn simulate_run_up() -> RunUp {
-    let settings = SimSettings {
-        rpm: 600.0,
-        load_n: 200.0,
-        defect_um: 20.0,
-        noise_rms_m_s2: 0.5,
-        sample_rate: FS,
-        ..SimSettings::default()
-    };
-    let bearing = Catalog::builtin().get(&settings.bearing).unwrap();
-    let mut sim = Simulation::new(bearing, &model_config(&settings)).unwrap();
-    let mut shaft = SimulatedShaft::new(1);
     let mut samples = Vec::new();
     let mut pulses = Vec::new();
-    let batch = 2560;
-    for _ in 0..(DURATION_S * FS) as usize / batch {
-        let (signals, p) = shaft.advance(&mut sim, batch, run_up_rpm).unwrap();
-        samples.extend_from_slice(signals.measured());
+    for (x, p) in simulate(2560) {
+        samples.extend(x);
         pulses.extend(p);
     }
     let times: Vec<f64> = (0..=100).map(|i| 0.1 * i as f64).collect();

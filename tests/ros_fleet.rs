@@ -95,15 +95,10 @@ fn four_monitors_of_eight_channels_report_every_channel_under_its_own_name() {
                     if want != "none" && seen.iter().any(|f| f != want && f != "none") {
                         wrong.push(format!("{name}: {seen:?}, want {want}"));
                     }
-                    // KNOWN (issue 13, open): on loadgen's healthy signal the evidence
-                    // accumulated over ~17 s or more can name inner race (a weak
-                    // deterministic line grows significant in the average). Healthy
-                    // channels must say `none` on their first 12 statuses; later false
-                    // alarms are printed, not failed.
-                    if want == "none" && seen.iter().take(12).any(|f| f != "none") {
+                    // a healthy machine says `none` on every status (loadgen loops one
+                    // second of noise: the evidence must not count its repeats as averages)
+                    if want == "none" && seen.iter().any(|f| f != "none") {
                         wrong.push(format!("{name}: {seen:?}, healthy"));
-                    } else if want == "none" && seen.iter().any(|f| f != "none") {
-                        eprintln!("KNOWN late false alarm on a healthy channel: {name}: {seen:?}");
                     }
                 }
             }

@@ -34,10 +34,24 @@ pub struct EvaluateArgs {
     /// Worker threads (default: the cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Give the diagnosis the file's shaft speed x this factor (robustness to a speed
+    /// input that is a little off, e.g. 0.99: the fault lines then sit 1 % from where
+    /// the given speed puts them).
+    #[arg(long, default_value_t = 1.0)]
+    pub rpm_scale: f64,
 }
 
-/// Read and plan the manifest, diagnose every case, score.
-pub fn evaluate(manifest: &Path, only: Option<&str>, threads: usize) -> Result<Scoreboard> {
+/// Read and plan the manifest, diagnose every case (at the file's speed x `rpm_scale`),
+/// score.
+pub fn evaluate(
+    manifest: &Path,
+    only: Option<&str>,
+    threads: usize,
+    rpm_scale: f64,
+) -> Result<Scoreboard> {
+    if !(rpm_scale.is_finite() && (0.5..=2.0).contains(&rpm_scale)) {
+        bail!("rpm scale must be in [0.5, 2], got {rpm_scale}");
+    }
     let text = std::fs::read_to_string(manifest)
         .with_context(|| format!("reading manifest {}", manifest.display()))?;
     let rows = parse_manifest(&text).with_context(|| format!("in {}", manifest.display()))?;
@@ -57,7 +71,7 @@ pub fn evaluate(manifest: &Path, only: Option<&str>, threads: usize) -> Result<S
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(case) = cases.get(i) else { break };
-                let r = run_case(folder, case);
+                let r = run_case(folder, case, rpm_scale);
                 progress.inc(1);
                 if let Ok(mut v) = results.lock() {
                     v.push((i, r));
@@ -73,14 +87,14 @@ pub fn evaluate(manifest: &Path, only: Option<&str>, threads: usize) -> Result<S
     ))
 }
 
-/// Diagnose one case's channel of its recording (the file's rate, speed and unit).
-pub fn diagnose_case(folder: &Path, case: &Case) -> Result<Diagnosis> {
-    let rec = read_recording(folder.join(&case.path))?;
-    diagnose_channel(&rec, case.channel, case.bearing)
-}
-
-/// Diagnose `channel` of a recording read once, as catalog bearing `bearing`.
-fn diagnose_channel(rec: &Recording, channel: &str, bearing: &str) -> Result<Diagnosis> {
+/// Diagnose `channel` of a recording read once, as catalog bearing `bearing`, at the
+/// file's speed x `rpm_scale`.
+fn diagnose_channel(
+    rec: &Recording,
+    channel: &str,
+    bearing: &str,
+    rpm_scale: f64,
+) -> Result<Diagnosis> {
     let path = rec.source.display();
     let signal = rec.channel(Some(channel))?;
     let fs = rec
@@ -93,7 +107,7 @@ fn diagnose_channel(rec: &Recording, channel: &str, bearing: &str) -> Result<Dia
         &signal.samples,
         fs,
         unit,
-        rpm / 60.0,
+        rpm * rpm_scale / 60.0,
         bearing,
         &AnalysisConfig::default(),
         None,
@@ -117,9 +131,11 @@ fn bpfi_snr_db(d: &Diagnosis) -> f64 {
 /// where each bearing's BPFI is strongest. A line transmitted from one end is weaker at
 /// the other; two sources, one at each end, show each bearing's BPFI strongest on its own
 /// accelerometer.
-fn localisation(rec: &Recording, de_6205: &Diagnosis) -> Result<String> {
+fn localisation(rec: &Recording, de_6205: &Diagnosis, rpm_scale: f64) -> Result<String> {
     let snr = |channel, bearing| -> Result<f64> {
-        Ok(bpfi_snr_db(&diagnose_channel(rec, channel, bearing)?))
+        Ok(bpfi_snr_db(&diagnose_channel(
+            rec, channel, bearing, rpm_scale,
+        )?))
     };
     let de_6205 = bpfi_snr_db(de_6205);
     let fe_6205 = snr("FE", "SKF-6205")?;
@@ -130,13 +146,13 @@ fn localisation(rec: &Recording, de_6205: &Diagnosis) -> Result<String> {
     ))
 }
 
-fn run_case(folder: &Path, case: &Case) -> CaseResult {
+fn run_case(folder: &Path, case: &Case, rpm_scale: f64) -> CaseResult {
     let diagnosed = read_recording(folder.join(&case.path))
         .map_err(anyhow::Error::from)
         .and_then(|rec| {
-            let d = diagnose_channel(&rec, case.channel, case.bearing)?;
+            let d = diagnose_channel(&rec, case.channel, case.bearing, rpm_scale)?;
             let note = (case.kind == CaseKind::Investigate)
-                .then(|| localisation(&rec, &d).unwrap_or_else(|e| format!("{e:#}")));
+                .then(|| localisation(&rec, &d, rpm_scale).unwrap_or_else(|e| format!("{e:#}")));
             Ok((d, note))
         });
     match diagnosed {
@@ -194,13 +210,24 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let board = evaluate(&args.manifest, args.only.as_deref(), threads)?;
+    let board = evaluate(
+        &args.manifest,
+        args.only.as_deref(),
+        threads,
+        args.rpm_scale,
+    )?;
     if let Some(path) = &args.plot {
         super::evaluate_plot::plot(path, &board)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&board)?);
     } else {
+        if args.rpm_scale != 1.0 {
+            println!(
+                "speed given to the diagnosis: the file's x {} (--rpm-scale)",
+                args.rpm_scale
+            );
+        }
         print_text(&board);
     }
     Ok(())

@@ -33,9 +33,10 @@ pub struct ReplayArgs {
     /// Vibration topic in the bag (VibrationBatch, or Imu with vibration_input:=imu).
     #[arg(long, default_value = "/vibration")]
     pub vibration_topic: String,
-    /// Speed topic in the bag (ShaftSpeed, or Float64 with speed_input:=float64).
-    #[arg(long, default_value = "/shaft_speed")]
-    pub speed_topic: String,
+    /// Speed topic in the bag (default after speed_input: /shaft_speed for ShaftSpeed or
+    /// Float64, /joint_states for JointState, /tacho for TachometerPulses).
+    #[arg(long)]
+    pub speed_topic: Option<String>,
 }
 
 /// The monitor settings of `bearing_monitor` from a parameter file and `NAME:=VALUE`
@@ -107,10 +108,11 @@ impl VerdictSummary {
 pub fn run(args: &ReplayArgs) -> Result<()> {
     let settings = settings_of(args.params_file.as_ref(), &args.params)?;
     let bag = Bag::open(&args.bag)?;
+    let defaults = InputTopics::for_speed_input(&settings.speed_input);
     let topics = InputTopics {
         vibration: args.vibration_topic.clone(),
         imu: args.vibration_topic.clone(),
-        shaft_speed: args.speed_topic.clone(),
+        shaft_speed: args.speed_topic.clone().unwrap_or(defaults.shaft_speed),
     };
     let mut recorder = match &args.record {
         Some(dir) => Some(OutputRecorder::create(dir)?),

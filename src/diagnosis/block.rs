@@ -31,8 +31,11 @@ pub struct PathSpectrum {
 #[derive(Debug, Clone)]
 pub struct BlockSpectra {
     pub fs_hz: f64,
-    /// Shaft speed of the block [Hz].
+    /// Shaft speed of the block [Hz]: the given speed, refined from the block's own shaft
+    /// harmonics when they are clear ([`refined_shaft_hz`]).
     pub shaft_hz: f64,
+    /// The shaft speed given to the analysis (file, tachometer, message) [Hz].
+    pub given_shaft_hz: f64,
     /// The block in m/s^2 (for the fault line's amplitude).
     pub accel: Vec<f64>,
     pub levels: OverallLevels,
@@ -97,16 +100,52 @@ pub fn block_spectra(
     let scale = unit.to_m_s2();
     let accel: Vec<f64> = samples.iter().map(|x| x * scale).collect();
     let levels = overall_levels(&accel, fs, config)?;
+    let given_shaft_hz = shaft_hz;
+    let shaft_hz = refined_shaft_hz(&accel, fs, shaft_hz, config.speed_refine_range);
     let top_hz = top_line_hz(&orders, shaft_hz, config);
     let (paths, kurtogram) = run_paths(&accel, fs, top_hz, config)?;
     Ok(BlockSpectra {
         fs_hz: fs,
         shaft_hz,
+        given_shaft_hz,
         accel,
         levels,
         paths,
         kurtogram,
     })
+}
+
+/// Fewest clear shaft harmonics of the ten read (ratio to the floor >= 8, see
+/// [`dsp::speed_estimate`]) for the refinement to be taken: a shaft's harmonic series, not
+/// two lines that happen to sit on k x f (measured: with the given speed 5 % low, CWRU
+/// record 209 offers a 2-harmonic ridge 2.6 % from the given speed, while its shaft
+/// shows 7 clear harmonics; fan-end and drive-end records show 5-10).
+const REFINE_MIN_CLEAR_HARMONICS: usize = 4;
+
+/// The shaft speed of `accel` within `given_hz` x (1 +- `range`): the speed whose
+/// harmonics k x f_r (k <= 10, mains lines left out) stand out of the spectrum together
+/// ([`dsp::speed_estimate::estimate_shaft_speed`]). The given speed is kept when the
+/// refinement is off (`range` 0), when fewer than four harmonics are clear, or when the
+/// estimate sits in the outer tenth of the range (a ridge at the edge is more likely
+/// another line than the shaft). Speed inputs are often nominal (a file's header, a
+/// drive's set point) or a little off; the fault lines scale with the true speed.
+pub fn refined_shaft_hz(accel: &[f64], fs: f64, given_hz: f64, range: f64) -> f64 {
+    if !(range > 0.0 && range < 0.5) {
+        return given_hz;
+    }
+    let search = dsp::speed_estimate::SpeedSearch {
+        range,
+        ..dsp::speed_estimate::SpeedSearch::around(given_hz)
+    };
+    match dsp::speed_estimate::estimate_shaft_speed(accel, fs, &search) {
+        Ok(e)
+            if e.clear_harmonics >= REFINE_MIN_CLEAR_HARMONICS
+                && (e.shaft_hz / given_hz - 1.0).abs() <= 0.9 * range =>
+        {
+            e.shaft_hz
+        }
+        _ => given_hz,
+    }
 }
 
 fn check_config(c: &AnalysisConfig) -> Result<(), DiagnosisError> {
@@ -129,6 +168,9 @@ fn check_config(c: &AnalysisConfig) -> Result<(), DiagnosisError> {
     }
     if !(c.max_score_ratio > 0.0 && c.max_score_ratio <= 1.0) {
         return bad("max_score_ratio must be in (0, 1]");
+    }
+    if !(c.speed_refine_range >= 0.0 && c.speed_refine_range < 0.5) {
+        return bad("speed_refine_range must be in [0, 0.5)");
     }
     if c.line_halfwidth_bins > 10 {
         return bad("line_halfwidth_bins must be <= 10");
@@ -238,4 +280,39 @@ fn kurtogram_band(
         None => broad_band(fs, top_hz),
     };
     Ok((band, k))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::refined_shaft_hz;
+    use crate::dsp::synthetic::{sum, tone, white_noise};
+
+    /// `k` shaft harmonics of `shaft_hz` in white noise, 4 s at 12 kHz.
+    fn shaft_signal(shaft_hz: f64, harmonics: usize) -> Vec<f64> {
+        let (n, fs) = (48_000, 12_000.0);
+        let tones: Vec<Vec<f64>> = (1..=harmonics)
+            .map(|k| tone(n, fs, k as f64 * shaft_hz, 0.5, 0.3 * k as f64))
+            .collect();
+        let noise = white_noise(n, 1.0, 7);
+        let mut parts: Vec<&[f64]> = tones.iter().map(|t| t.as_slice()).collect();
+        parts.push(&noise);
+        sum(&parts)
+    }
+
+    #[test]
+    fn the_speed_is_refined_from_a_clear_harmonic_series_and_kept_otherwise() {
+        let x = shaft_signal(30.15, 8);
+        let refined = refined_shaft_hz(&x, 12_000.0, 30.0, 0.03);
+        assert!((refined / 30.15 - 1.0).abs() < 5e-4, "{refined}");
+        // off: the given speed
+        assert_eq!(refined_shaft_hz(&x, 12_000.0, 30.0, 0.0), 30.0);
+        // the true speed outside the range: the given one, not a ridge at the edge
+        assert_eq!(refined_shaft_hz(&x, 12_000.0, 28.0, 0.03), 28.0);
+        // two harmonics are not a shaft's series
+        let two = shaft_signal(30.15, 2);
+        assert_eq!(refined_shaft_hz(&two, 12_000.0, 30.0, 0.03), 30.0);
+        // noise alone
+        let noise = white_noise(48_000, 1.0, 3);
+        assert_eq!(refined_shaft_hz(&noise, 12_000.0, 30.0, 0.03), 30.0);
+    }
 }

@@ -5,6 +5,7 @@
 use super::block::{block_spectra, top_line_hz, BlockSpectra, PathSpectrum};
 use super::config::{AnalysisConfig, Unit};
 use super::decision::{classify_path, combine_paths, explain_away, Fault, PathSummary};
+use super::evidence::dispersion::measured_averages;
 use super::evidence::gamma::averaged_median;
 use super::families::{extended_comb, FaultFamily};
 use super::levels::iso_index;
@@ -113,6 +114,7 @@ pub fn decide(
         bearing: bearing.id.clone(),
         fs_hz: block.fs_hz,
         shaft_hz,
+        given_shaft_hz: block.given_shaft_hz,
         fault,
         confidence,
         reason,
@@ -161,7 +163,7 @@ fn decide_path(
         config.shaft_tolerance,
         &config.mains_hz,
     );
-    let ns = NormalizedSpectrum::with_floor_median(
+    let mut ns = NormalizedSpectrum::with_floor_median(
         ses,
         max_hz,
         config.floor_halfwidth_hz,
@@ -169,6 +171,12 @@ fn decide_path(
         mask,
         averaged_median(averages),
     );
+    // an average holds no more independent spectra than its floor's scatter shows
+    let measured = measured_averages(&ns.z, averages);
+    if measured < averages {
+        ns.refloor_median(averaged_median(averages), averaged_median(measured));
+    }
+    let averages = measured;
     let th = thresholds(
         orders,
         &FaultFamily::ALL,

@@ -70,6 +70,13 @@ pub enum BandChoice {
     Fixed { low_hz: f64, high_hz: f64 },
 }
 
+/// Default half-width of the speed refinement: the slip search's span (+-3 %). A given
+/// speed off by more cannot be analysed anyway (every fault line would leave its slip
+/// window); within it, a speed error shifts all lines and a family can then fit another
+/// family's comb at the edge of its slip range (measured: fan-end IR021 0 HP at -0.5 %
+/// rpm was named outer race, a lone 88.8 Hz comb taken as BPFO at slip 0.977).
+pub const SPEED_REFINE_RANGE: f64 = 0.03;
+
 /// Settings of [`crate::diagnosis::analyze`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AnalysisConfig {
@@ -89,6 +96,10 @@ pub struct AnalysisConfig {
     pub mains_hz: Vec<f64>,
     /// Relative tolerance for a line to be taken as a shaft harmonic k x f_r.
     pub shaft_tolerance: f64,
+    /// The given shaft speed is refined from the block's own shaft harmonics within
+    /// +- this fraction (0 = the given speed is used as it is). See
+    /// [`crate::diagnosis::refined_shaft_hz`].
+    pub speed_refine_range: f64,
     /// Ratio (second family score / best) above which the choice is ambiguous -> none.
     pub max_score_ratio: f64,
     /// Demodulation band choice (kurtogram unless the user fixes it).
@@ -116,6 +127,7 @@ impl Default for AnalysisConfig {
             floor_halfwidth_hz: 10.0,
             mains_hz: vec![50.0, 60.0],
             shaft_tolerance: 0.003,
+            speed_refine_range: SPEED_REFINE_RANGE,
             max_score_ratio: 0.5,
             band: BandChoice::Kurtogram,
             prewhiten: true,

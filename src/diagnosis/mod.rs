@@ -7,6 +7,9 @@
 //! average (floor and thresholds of Gamma(n, 1/n) instead of exponential cells).
 //!
 //! # The chain
+//! 0. The given shaft speed is refined from the block's own shaft harmonics within +-3 %
+//!    ([`refined_shaft_hz`]; kept when fewer than 4 harmonics are clear): every fault line
+//!    scales with the true speed, and a speed input is often nominal or a little off.
 //! 1. Overall levels of the acceleration (m/s^2): RMS, velocity RMS 10-1000 Hz, crest
 //!    factor, kurtosis, ISO 10816-3 zone.
 //! 2. Up to three processing paths (Smith & Randall 2015): M1 the raw signal, M2 the
@@ -57,13 +60,13 @@ mod block;
 mod chain;
 mod report;
 
-pub use block::{block_spectra, BlockSpectra, PathSpectrum};
+pub use block::{block_spectra, refined_shaft_hz, BlockSpectra, PathSpectrum};
 pub use chain::{analyze, decide};
 pub use config::{AnalysisConfig, BandChoice, MachineGroup, Support, Unit};
 pub use decision::Fault;
 pub use families::FaultFamily;
 pub use levels::{IsoZone, OverallLevels};
-pub use orders::{analyze_order_tracked, needs_order_tracking};
+pub use orders::{analyze_order_tracked, needs_order_tracking, resample_for_orders, OrderBlock};
 pub use report::{Diagnosis, Expectation, FamilyReport, PathReport};
 pub use severity::{DefectCurve, Level, Severity};
 

@@ -30,6 +30,38 @@ pub fn analyze_order_tracked(
     config: &AnalysisConfig,
     expectation: Option<&Expectation>,
 ) -> Result<Diagnosis, DiagnosisError> {
+    let block = resample_for_orders(samples, fs, t0_s, profile)?;
+    analyze(
+        &block.samples,
+        block.rate_hz,
+        unit,
+        block.mean_shaft_hz,
+        bearing,
+        config,
+        expectation,
+    )
+}
+
+/// A block resampled to constant shaft angle, to be read as a time block at its mean speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderBlock {
+    /// Samples at constant angle steps.
+    pub samples: Vec<f64>,
+    /// Their rate in time at the mean speed (whole Hz) [Hz].
+    pub rate_hz: f64,
+    /// Mean shaft speed of the block [Hz].
+    pub mean_shaft_hz: f64,
+}
+
+/// `samples` (rate `fs`, first sample at time `t0_s` of `profile`) resampled to constant
+/// shaft angle at fs / slowest speed samples per turn, as [`analyze_order_tracked`] reads
+/// them (the monitor hands the same block to the evidence of its hops).
+pub fn resample_for_orders(
+    samples: &[f64],
+    fs: f64,
+    t0_s: f64,
+    profile: &SpeedProfile,
+) -> Result<OrderBlock, DiagnosisError> {
     crate::dsp::check_signal(samples, fs, 2)?;
     let t1_s = t0_s + (samples.len() - 1) as f64 / fs;
     // the rate at the mean speed, a whole number of Hz (as recorded rates are: the band
@@ -38,15 +70,11 @@ pub fn analyze_order_tracked(
     let spr = samples_per_rev_for(profile, fs, t0_s, t1_s, 1.0);
     let rate_hz = (spr * mean_hz).ceil();
     let angle = resample_to_angle(samples, fs, t0_s, profile, rate_hz / mean_hz)?;
-    analyze(
-        &angle.samples,
+    Ok(OrderBlock {
+        samples: angle.samples,
         rate_hz,
-        unit,
-        mean_hz,
-        bearing,
-        config,
-        expectation,
-    )
+        mean_shaft_hz: mean_hz,
+    })
 }
 
 /// True when the speed over [t0, t1] varies by more than `max_variation` (relative:

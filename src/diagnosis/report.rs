@@ -128,7 +128,11 @@ pub struct PathReport {
 pub struct Diagnosis {
     pub bearing: String,
     pub fs_hz: f64,
+    /// Shaft speed the analysis used [Hz]: the given one, refined from the vibration's
+    /// shaft harmonics when they are clear (`AnalysisConfig::speed_refine_range`).
     pub shaft_hz: f64,
+    /// Shaft speed given to the analysis [Hz].
+    pub given_shaft_hz: f64,
     pub fault: Fault,
     /// 0-1. For a fault: evidence strength x margin x path agreement. For `none`: how
     /// clearly no family is present (low when a family was close or paths disagreed).

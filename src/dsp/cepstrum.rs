@@ -30,10 +30,16 @@ pub fn cepstral_prewhiten(signal: &[f64]) -> Result<Vec<f64>, DspError> {
     }
     let extended: Vec<f64> = signal.iter().chain(signal.iter().rev()).copied().collect();
     let mut bins = fft::rfft(&extended);
-    let largest = bins.iter().skip(1).map(|c| c.norm()).fold(0.0, f64::max);
+    let largest = bins
+        .iter()
+        .skip(1)
+        .map(|c| c.norm_sqr())
+        .fold(0.0, f64::max)
+        .sqrt();
     let floor = 1e-12 * largest;
     for (k, c) in bins.iter_mut().enumerate() {
-        let mag = c.norm();
+        // |c| without hypot's overflow care (bins of finite samples are far from it)
+        let mag = c.norm_sqr().sqrt();
         if k == 0 || mag <= floor {
             *c = fft::Complex64::new(0.0, 0.0);
         } else {

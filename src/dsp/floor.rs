@@ -100,6 +100,21 @@ impl NormalizedSpectrum {
         }
     }
 
+    /// The same spectrum for floor cells whose median is `to` x their mean instead of
+    /// `from` (see [`NormalizedSpectrum::with_floor_median`]), without recomputing the
+    /// floor.
+    pub fn refloor_median(&mut self, from: f64, to: f64) {
+        if !(from > 0.0 && to > 0.0) {
+            return;
+        }
+        let gain = to / from;
+        self.z.iter_mut().for_each(|z| *z *= gain);
+        let amplitude_gain = gain.sqrt().recip();
+        self.floor_amplitude
+            .iter_mut()
+            .for_each(|a| *a *= amplitude_gain);
+    }
+
     /// The largest ratio in the bins `centre - half ..= centre + half` (unmasked only):
     /// (bin, ratio), or `None` when the window holds no usable bin.
     pub fn window_max(&self, centre_hz: f64, half: usize) -> Option<(usize, f64)> {

@@ -18,41 +18,77 @@ pub struct Peak {
 /// Amplitude of the component at exactly `hz`: the Hann-windowed DTFT at that
 /// frequency, scaled so that a sinusoid of amplitude A reads A. O(n).
 pub fn tone_amplitude(signal: &[f64], fs: f64, hz: f64) -> f64 {
+    tone_amplitudes(signal, fs, &[hz])[0]
+}
+
+/// Lines read together by [`tone_amplitudes`]: independent phasor recurrences in one pass
+/// over the samples (the recurrence is latency-bound; several in flight fill the pipeline).
+const TONES_PER_PASS: usize = 8;
+
+/// [`tone_amplitude`] at each of `hz`, in one pass over the samples per eight lines.
+pub fn tone_amplitudes(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
     let n = signal.len();
     if n < 2 || fs.is_nan() || fs <= 0.0 {
-        return 0.0;
+        return vec![0.0; hz.len()];
     }
-    // Rotate a phasor instead of calling sin/cos per sample; renormalise now and then.
-    let step = -std::f64::consts::TAU * hz / fs;
-    let (ws, wc) = step.sin_cos();
+    let mut out = Vec::with_capacity(hz.len());
+    for chunk in hz.chunks(TONES_PER_PASS) {
+        out.extend(match chunk.len() {
+            1 => tone_pass::<1>(signal, fs, chunk),
+            2 => tone_pass::<2>(signal, fs, chunk),
+            3 | 4 => tone_pass::<4>(signal, fs, chunk),
+            _ => tone_pass::<TONES_PER_PASS>(signal, fs, chunk),
+        });
+    }
+    out
+}
+
+/// One pass: up to `K` lines. Rotates a phasor per line instead of calling sin/cos per
+/// sample, renormalised every 1024 samples.
+fn tone_pass<const K: usize>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
+    let n = signal.len();
+    let (mut ws, mut wc) = ([0.0_f64; K], [1.0_f64; K]);
+    for (k, &f) in hz.iter().enumerate().take(K) {
+        (ws[k], wc[k]) = (-std::f64::consts::TAU * f / fs).sin_cos();
+    }
     let (hs, hc) = (std::f64::consts::TAU / n as f64).sin_cos();
-    let (mut pr, mut pi) = (1.0_f64, 0.0_f64); // e^{-j w i}
+    let (mut pr, mut pi) = ([1.0_f64; K], [0.0_f64; K]); // e^{-j w_k i}
     let (mut hr, mut hi) = (1.0_f64, 0.0_f64); // e^{j 2 pi i / n}, for the window
-    let (mut re, mut im, mut gain) = (0.0, 0.0, 0.0);
+    let (mut re, mut im, mut gain) = ([0.0_f64; K], [0.0_f64; K], 0.0);
     for (i, &x) in signal.iter().enumerate() {
         let w = 0.5 - 0.5 * hr;
-        re += w * x * pr;
-        im += w * x * pi;
+        let wx = w * x;
         gain += w;
-        let npr = pr * wc - pi * ws;
-        pi = pr * ws + pi * wc;
-        pr = npr;
+        for k in 0..K {
+            re[k] += wx * pr[k];
+            im[k] += wx * pi[k];
+            let npr = pr[k] * wc[k] - pi[k] * ws[k];
+            pi[k] = pr[k] * ws[k] + pi[k] * wc[k];
+            pr[k] = npr;
+        }
         let nhr = hr * hc - hi * hs;
         hi = hr * hs + hi * hc;
         hr = nhr;
         if i % 1024 == 1023 {
-            let m = (pr * pr + pi * pi).sqrt();
-            pr /= m;
-            pi /= m;
+            for k in 0..K {
+                let m = (pr[k] * pr[k] + pi[k] * pi[k]).sqrt();
+                pr[k] /= m;
+                pi[k] /= m;
+            }
             let m = (hr * hr + hi * hi).sqrt();
             hr /= m;
             hi /= m;
         }
     }
-    if gain <= 0.0 {
-        return 0.0;
-    }
-    2.0 * (re * re + im * im).sqrt() / gain
+    (0..hz.len().min(K))
+        .map(|k| {
+            if gain <= 0.0 {
+                0.0
+            } else {
+                2.0 * (re[k] * re[k] + im[k] * im[k]).sqrt() / gain
+            }
+        })
+        .collect()
 }
 
 /// The strongest line in [low_hz, high_hz], read from the samples: the best FFT bin
@@ -164,6 +200,31 @@ mod tests {
     fn tone_amplitude_is_exact_off_bin() {
         let x = tone(4096, 5000.0, 68.437, 2.5);
         assert!((tone_amplitude(&x, 5000.0, 68.437) - 2.5).abs() < 2e-3);
+    }
+
+    #[test]
+    fn lines_read_together_equal_lines_read_one_by_one() {
+        let fs = 25_600.0;
+        let x: Vec<f64> = (0..25_600)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (1..=11)
+                    .map(|k| k as f64 * (std::f64::consts::TAU * 31.7 * k as f64 * t).cos())
+                    .sum::<f64>()
+            })
+            .collect();
+        for count in [1, 2, 3, 5, 8, 11] {
+            let hz: Vec<f64> = (1..=count).map(|k| 31.7 * k as f64).collect();
+            let together = tone_amplitudes(&x, fs, &hz);
+            assert_eq!(together.len(), count);
+            for (k, (&f, &a)) in hz.iter().zip(&together).enumerate() {
+                let alone = tone_amplitude(&x, fs, f);
+                assert!((a - alone).abs() <= 1e-12 * alone.max(1.0), "{count} {f}");
+                assert!((a - (k + 1) as f64).abs() < 2e-3, "{f}: {a}");
+            }
+        }
+        assert!(tone_amplitudes(&x, fs, &[]).is_empty());
+        assert_eq!(tone_amplitudes(&x[..1], fs, &[10.0, 20.0]), vec![0.0, 0.0]);
     }
 
     #[test]

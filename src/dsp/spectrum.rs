@@ -141,7 +141,7 @@ pub(crate) fn windowed_amplitude_spectrum(
     let values = bins[..keep]
         .iter()
         .enumerate()
-        .map(|(k, c)| c.norm() * one_sided_factor(k, n) / gain)
+        .map(|(k, c)| c.norm_sqr().sqrt() * one_sided_factor(k, n) / gain)
         .collect();
     Ok(Spectrum::from_zero(fs / n as f64, values))
 }

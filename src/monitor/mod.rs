@@ -5,6 +5,7 @@ pub mod alarm;
 pub mod checks;
 pub mod inputs;
 pub mod problems;
+pub mod speed_track;
 pub mod window;
 
 pub use alarm::{Hysteresis, Latch};
@@ -17,4 +18,5 @@ pub use inputs::{
     SpeedUnit,
 };
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
+pub use speed_track::{NoProfile, SpeedTrack};
 pub use window::{BatchRejected, Continuity, RollingWindow, WindowConfig};

@@ -117,6 +117,10 @@ pub enum InputProblem {
     /// A hop was due but no fresh shaft speed was there: not analysed.
     #[error("no fresh shaft speed, hop not analysed")]
     SpeedMissing,
+    /// A speed message without the speed the monitor reads (e.g. a JointState without
+    /// the joint `speed_joint` or without its velocity).
+    #[error("speed message unusable: {0}")]
+    SpeedUnreadable(String),
     /// A new channel (frame_id) beyond `max_channels`.
     #[error("channel {frame_id:?} refused: already {limit} channels")]
     TooManyChannels {
@@ -149,6 +153,7 @@ pub enum ProblemKind {
     SpeedZero,
     SpeedJump,
     SpeedMissing,
+    SpeedUnreadable,
     TooManyChannels,
 }
 
@@ -184,6 +189,7 @@ impl ProblemKind {
             SpeedZero => "speed_zero",
             SpeedJump => "speed_jump",
             SpeedMissing => "speed_missing",
+            SpeedUnreadable => "speed_unreadable",
             TooManyChannels => "too_many_channels",
         }
     }
@@ -210,6 +216,7 @@ impl ProblemKind {
             SpeedZero => "shaft stopped",
             SpeedJump => "shaft speed jump",
             SpeedMissing => "shaft speed missing",
+            SpeedUnreadable => "unusable speed message",
             TooManyChannels => "too many channels",
         }
     }
@@ -224,9 +231,8 @@ impl ProblemKind {
     pub fn counted(self) -> &'static str {
         use ProblemKind::*;
         match self {
-            SpeedNotFinite | SpeedNegative | SpeedTooHigh | SpeedZero | SpeedJump => {
-                "speed samples"
-            }
+            SpeedNotFinite | SpeedNegative | SpeedTooHigh | SpeedZero | SpeedJump
+            | SpeedUnreadable => "speed samples",
             SpeedMissing => "hops",
             _ => "batches",
         }
@@ -237,7 +243,7 @@ impl ProblemKind {
         use ProblemKind::*;
         match self {
             NonFinite | BadRate | UnknownUnit | Clipped | Flatline | SpeedNotFinite
-            | SpeedNegative | SpeedTooHigh => ProblemLevel::Error,
+            | SpeedNegative | SpeedTooHigh | SpeedUnreadable => ProblemLevel::Error,
             _ => ProblemLevel::Warn,
         }
     }
@@ -267,6 +273,7 @@ impl InputProblem {
             P::SpeedZero => K::SpeedZero,
             P::SpeedJump { .. } => K::SpeedJump,
             P::SpeedMissing => K::SpeedMissing,
+            P::SpeedUnreadable(_) => K::SpeedUnreadable,
             P::TooManyChannels { .. } => K::TooManyChannels,
         }
     }
@@ -370,53 +377,4 @@ impl InputQuality {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_tally_names_the_problem_counts_and_ages_it() {
-        let mut q = InputQuality::default();
-        assert!(q.recent(10.0, 5.0).is_none());
-        q.record(InputProblem::NonFinite { count: 4 }, 1.0);
-        q.record(InputProblem::NonFinite { count: 5 }, 7.9);
-        q.record(InputProblem::Gap { gap_s: 0.25 }, 8.0);
-        let (level, text) = q.recent(10.0, 5.0).unwrap();
-        assert_eq!(level, ProblemLevel::Error);
-        assert!(
-            text.starts_with("2 batches dropped: NaN or infinite samples (last 2.1 s ago: 5 NaN"),
-            "{text}"
-        );
-        assert!(
-            text.contains("1 batches flagged: gap in the stream"),
-            "{text}"
-        );
-        // old problems leave the message but stay counted
-        assert!(q.recent(30.0, 5.0).is_none());
-        assert_eq!(q.get(ProblemKind::NonFinite).map(|r| r.count), Some(2));
-        let kv = q.key_values();
-        assert!(kv.contains(&("input_nan_or_infinite".into(), "2".into())));
-        assert!(kv.contains(&("input_gap".into(), "1".into())));
-    }
-
-    #[test]
-    fn merging_keeps_the_newest_and_adds_counts() {
-        let mut a = InputQuality::default();
-        let mut b = InputQuality::default();
-        a.record(InputProblem::SpeedZero, 1.0);
-        b.record(InputProblem::SpeedZero, 3.0);
-        b.record(InputProblem::SpeedMissing, 2.0);
-        a.merge(&b);
-        assert_eq!(a.get(ProblemKind::SpeedZero).unwrap().count, 2);
-        assert_eq!(a.get(ProblemKind::SpeedZero).unwrap().last_s, 3.0);
-        let (level, text) = a.recent(3.5, 10.0).unwrap();
-        assert_eq!(level, ProblemLevel::Warn);
-        assert!(
-            text.contains("1 hops dropped: shaft speed missing"),
-            "{text}"
-        );
-        assert!(
-            text.contains("2 speed samples flagged: shaft stopped"),
-            "{text}"
-        );
-    }
-}
+mod tests;

@@ -6,12 +6,15 @@ use crate::ros::bag::{Bag, BagError, BagWriter, OfferedQos};
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
-use crate::ros::messages::sensor_msgs::Imu;
+use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
-use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{
+    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+};
 use crate::ros::monitor_node::core::MonitorCore;
 use crate::ros::monitor_node::expectations::ExpectationCache;
 use crate::ros::monitor_node::params::MonitorSettings;
+use crate::ros::monitor_node::speed_sources::SpeedInput;
 
 /// The bag topics the monitor reads.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -20,7 +23,8 @@ pub struct InputTopics {
     pub vibration: String,
     /// sensor_msgs/Imu topic (`vibration_input: imu`).
     pub imu: String,
-    /// ShaftSpeed or std_msgs/Float64 topic (after `speed_input`).
+    /// The speed topic of `speed_input`: ShaftSpeed or std_msgs/Float64, JointState,
+    /// TachometerPulses (not read with `estimate`).
     pub shaft_speed: String,
 }
 
@@ -34,6 +38,18 @@ impl Default for InputTopics {
     }
 }
 
+impl InputTopics {
+    /// The default topics, the speed's as the node names it for `speed_input`
+    /// (`/shaft_speed`, `/joint_states`, `/tacho`).
+    pub fn for_speed_input(speed_input: &str) -> InputTopics {
+        let topic = SpeedInput::of(speed_input).topic().unwrap_or("shaft_speed");
+        InputTopics {
+            shaft_speed: format!("/{topic}"),
+            ..InputTopics::default()
+        }
+    }
+}
+
 /// One output of the monitor with the bag time it was produced at.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ReplayOutput {
@@ -43,6 +59,8 @@ pub enum ReplayOutput {
     Spectrum(DiagnosticSpectrum),
     /// The periodic `/diagnostics` array.
     Diagnostics(DiagnosticArray),
+    /// A hop's speed estimated from the vibration (`speed_estimate`).
+    SpeedEstimate(ShaftSpeed),
 }
 
 /// Counts of a replay.
@@ -70,10 +88,13 @@ pub fn replay(
 ) -> Result<ReplayStats, String> {
     let mut core = MonitorCore::new(settings.clone(), ExpectationCache::blocking())?;
     let imu = settings.vibration_input == "imu";
-    let float_speed = settings.speed_input == "float64";
+    let speed_input = SpeedInput::of(&settings.speed_input);
     let vibration_topic = if imu { &topics.imu } else { &topics.vibration };
     let vib = bag.topic(vibration_topic);
-    let speed = bag.topic(&topics.shaft_speed);
+    // with `estimate` the bag's speed topic, if any, is not read
+    let speed = bag
+        .topic(&topics.shaft_speed)
+        .filter(|_| speed_input != SpeedInput::Estimate);
     if vib.is_none() {
         return Err(format!(
             "the bag has no topic {vibration_topic} (topics: {})",
@@ -91,7 +112,7 @@ pub fn replay(
         match &out {
             ReplayOutput::Severity(_) => stats.reports += 1,
             ReplayOutput::Diagnostics(_) => stats.diagnostics += 1,
-            ReplayOutput::Spectrum(_) => {}
+            ReplayOutput::Spectrum(_) | ReplayOutput::SpeedEstimate(_) => {}
         }
         sink(t, out).map_err(|e| e.to_string())
     };
@@ -113,24 +134,34 @@ pub fn replay(
         }
         let now_s = t as f64 * 1e-9;
         stats.inputs += 1;
-        let hop = match (is_vib, imu, float_speed) {
-            (true, false, _) => bag
+        let hop = match (is_vib, imu) {
+            (true, false) => bag
                 .decode::<VibrationBatch>(m)
                 .map(|b| core.on_vibration(&b, now_s, None)),
-            (true, true, _) => bag.decode::<Imu>(m).map(|b| core.on_imu(&b, now_s, None)),
-            (false, _, false) => bag
-                .decode::<ShaftSpeed>(m)
-                .map(|s| core.on_shaft_speed(&s, now_s))
-                .map(|()| None),
-            (false, _, true) => bag
-                .decode::<Float64>(m)
-                .map(|s| core.on_speed_f64(&s, now_s))
-                .map(|()| None),
+            (true, true) => bag.decode::<Imu>(m).map(|b| core.on_imu(&b, now_s, None)),
+            (false, _) => match speed_input {
+                SpeedInput::Float64 => bag
+                    .decode::<Float64>(m)
+                    .map(|s| core.on_speed_f64(&s, now_s)),
+                SpeedInput::JointState => bag
+                    .decode::<JointState>(m)
+                    .map(|s| core.on_joint_state(&s, now_s)),
+                SpeedInput::Tacho => bag
+                    .decode::<TachometerPulses>(m)
+                    .map(|s| core.on_tacho(&s, now_s)),
+                SpeedInput::ShaftSpeed | SpeedInput::Estimate => bag
+                    .decode::<ShaftSpeed>(m)
+                    .map(|s| core.on_shaft_speed(&s, now_s)),
+            }
+            .map(|()| None),
         };
         match hop {
             Ok(Some(out)) => {
                 // a hop's outputs carry its window's end: that is their time
                 let at = u64::try_from(out.severity.header.stamp.to_nanos()).unwrap_or(t);
+                if let Some(e) = out.speed_estimate {
+                    emit(at, ReplayOutput::SpeedEstimate(e), &mut stats)?;
+                }
                 emit(at, ReplayOutput::Severity(out.severity), &mut stats)?;
                 for s in out.spectra {
                     emit(at, ReplayOutput::Spectrum(s), &mut stats)?;
@@ -146,8 +177,8 @@ pub fn replay(
     Ok(stats)
 }
 
-/// Writes the monitor's outputs into a bag: `/fault_severity`, `/spectrum` and
-/// `/diagnostics` with the monitor's QoS, log time = their stamp.
+/// Writes the monitor's outputs into a bag: `/fault_severity`, `/spectrum`,
+/// `/speed_estimate` and `/diagnostics` with the monitor's QoS, log time = their stamp.
 pub struct OutputRecorder {
     writer: BagWriter,
 }
@@ -159,6 +190,7 @@ impl OutputRecorder {
         writer.add_topic::<FaultSeverity>("/fault_severity", OfferedQos::reliable())?;
         writer.add_topic::<DiagnosticSpectrum>("/spectrum", OfferedQos::reliable())?;
         writer.add_topic::<DiagnosticArray>(DIAGNOSTICS_TOPIC, OfferedQos::reliable())?;
+        writer.add_topic::<ShaftSpeed>("/speed_estimate", OfferedQos::reliable())?;
         Ok(OutputRecorder { writer })
     }
 
@@ -168,6 +200,7 @@ impl OutputRecorder {
             ReplayOutput::Severity(m) => self.writer.write("/fault_severity", time_ns, m),
             ReplayOutput::Spectrum(m) => self.writer.write("/spectrum", time_ns, m),
             ReplayOutput::Diagnostics(m) => self.writer.write(DIAGNOSTICS_TOPIC, time_ns, m),
+            ReplayOutput::SpeedEstimate(m) => self.writer.write("/speed_estimate", time_ns, m),
         }
     }
 

@@ -47,6 +47,8 @@ struct Summary {
     faults: BTreeMap<String, u64>,
     levels: BTreeMap<&'static str, u64>,
     first_fault_s: BTreeMap<String, f64>,
+    /// The fault of the latest reports and when it began (every report since says it).
+    steady: Option<(String, f64, u64)>,
     last: Option<String>,
     failures: Option<String>,
 }
@@ -88,6 +90,10 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                     s.reports += 1;
                     *s.faults.entry(m.fault.clone()).or_default() += 1;
                     s.first_fault_s.entry(m.fault.clone()).or_insert(t);
+                    match &mut s.steady {
+                        Some((f, _, n)) if *f == m.fault => *n += 1,
+                        _ => s.steady = Some((m.fault.clone(), t, 1)),
+                    }
                     s.last = Some(format!("fault={} level={} rpm={:.1}", m.fault, level_name(m.level), m.shaft_rpm));
                 }
                 futures::future::ready(())
@@ -134,6 +140,12 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         println!(
             "summary: fault {f}: {n} reports, first after {:.1} s",
             s.first_fault_s.get(f).copied().unwrap_or(0.0)
+        );
+    }
+    if let Some((f, since, n)) = &s.steady {
+        println!(
+            "summary: fault {f} on every report since {since:.1} s ({n} of {})",
+            s.reports
         );
     }
     for (l, n) in &s.levels {

@@ -6,6 +6,7 @@
 pub mod mat_builder;
 pub mod mat_fixtures;
 pub mod ros_procs;
+pub mod run_up;
 
 use std::path::PathBuf;
 
@@ -82,4 +83,33 @@ pub fn manifest_entry(path: &str) -> ManifestEntry {
         .into_iter()
         .find(|e| e.path == path)
         .unwrap_or_else(|| panic!("MANIFEST.tsv has no row for {path}"))
+}
+
+/// The arguments of `bearing bag write --recording <data>/name --bearing B --channel C
+/// --out OUT --start-s 1.7e9` (10 s at most, speeds at 10 Hz, batches of `batch`).
+pub fn recording_bag_args(
+    name: &str,
+    bearing: &str,
+    channel: &str,
+    out: &std::path::Path,
+    batch: usize,
+) -> bearing_monitor::cli::bag::WriteArgs {
+    bearing_monitor::cli::bag::WriteArgs {
+        recording: Some(recording_path(name)),
+        sim: false,
+        out: out.to_path_buf(),
+        bearing: bearing.into(),
+        channel: Some(channel.into()),
+        rpm: None,
+        fs: None,
+        batch,
+        frame_id: None,
+        speed_rate_hz: 10.0,
+        start_s: Some(1_700_000_000.0),
+        duration_s: 10.0,
+        defect_um: 0.0,
+        load_n: 50.0,
+        seed: 1,
+        repeat: 1,
+    }
 }

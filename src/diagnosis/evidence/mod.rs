@@ -14,7 +14,9 @@
 //!   rho_ij the power correlation of two Hann-windowed blocks that overlap (window
 //!   `window_s`); the decision treats the average as Gamma(n, 1/n) ([`gamma`]).
 
+pub mod dispersion;
 pub mod gamma;
+mod regrid;
 
 use super::block::PathSpectrum;
 use super::decision::PathSignal;
@@ -186,7 +188,34 @@ impl Evidence {
         window_s: f64,
         paths: &[PathSpectrum],
     ) -> Option<Restart> {
-        let restart = self.restart_reason(t_s, shaft_hz, load_n, paths);
+        self.add_hop(t_s, shaft_hz, load_n, window_s, paths, true)
+    }
+
+    /// As [`Self::update`], for a hop analysed in orders (resampled to constant shaft
+    /// angle, [`super::orders`]): its fault lines are the same orders at any speed, so a
+    /// speed change does not restart the evidence (the drift is then counted from this
+    /// hop's speed); a load jump, other paths or time going back still do.
+    pub fn update_in_orders(
+        &mut self,
+        t_s: f64,
+        shaft_hz: f64,
+        load_n: f64,
+        window_s: f64,
+        paths: &[PathSpectrum],
+    ) -> Option<Restart> {
+        self.add_hop(t_s, shaft_hz, load_n, window_s, paths, false)
+    }
+
+    fn add_hop(
+        &mut self,
+        t_s: f64,
+        shaft_hz: f64,
+        load_n: f64,
+        window_s: f64,
+        paths: &[PathSpectrum],
+        speed_restarts: bool,
+    ) -> Option<Restart> {
+        let restart = self.restart_reason(t_s, shaft_hz, load_n, paths, speed_restarts);
         if restart.is_some() {
             self.sums = self.start(t_s, shaft_hz, load_n, paths);
         }
@@ -194,6 +223,9 @@ impl Evidence {
         let Some(s) = self.sums.as_mut() else {
             return restart;
         };
+        if !speed_restarts {
+            s.refine_grid(paths, shaft_hz);
+        }
         let decay = if tau > 0.0 {
             (-(t_s - s.last_t_s).max(0.0) / tau).exp()
         } else {
@@ -227,6 +259,9 @@ impl Evidence {
             }
         }
         s.last_hz = shaft_hz;
+        if !speed_restarts {
+            s.anchor_hz = shaft_hz;
+        }
         s.last_load_n = load_n;
         s.last_t_s = t_s;
         s.hops += 1;
@@ -239,13 +274,16 @@ impl Evidence {
         shaft_hz: f64,
         load_n: f64,
         paths: &[PathSpectrum],
+        speed_restarts: bool,
     ) -> Option<Restart> {
         let Some(s) = &self.sums else {
             return Some(Restart::Started);
         };
         let c = &self.config;
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
-        if rel(shaft_hz, s.last_hz) > c.speed_jump || rel(shaft_hz, s.anchor_hz) > MAX_DRIFT {
+        let jumped =
+            rel(shaft_hz, s.last_hz) > c.speed_jump || rel(shaft_hz, s.anchor_hz) > MAX_DRIFT;
+        if speed_restarts && jumped {
             return Some(Restart::SpeedJump {
                 from_hz: s.last_hz,
                 to_hz: shaft_hz,

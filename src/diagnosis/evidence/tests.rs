@@ -1,6 +1,8 @@
 use super::*;
-use crate::bearing::{fault_frequencies, Catalog};
-use crate::diagnosis::{block_spectra, decide, AnalysisConfig, Fault, Unit};
+use crate::bearing::{fault_frequencies, Bearing, Catalog};
+use crate::diagnosis::{
+    block_spectra, decide, AnalysisConfig, BlockSpectra, Diagnosis, Fault, Unit,
+};
 use crate::dsp::synthetic::{sum, white_noise, ImpulseTrain};
 
 fn line_spectrum(step_hz: f64, bins: usize, line_hz: f64, seed: u64) -> PathSpectrum {
@@ -104,6 +106,17 @@ fn a_line_at_a_fixed_order_stays_sharp_while_the_speed_drifts() {
     assert!(*value > 0.6, "{value}");
 }
 
+/// The decision on the evidence after `block` was added (at the block's speed).
+fn decide_accumulated(
+    e: &Evidence,
+    block: &BlockSpectra,
+    bearing: &Bearing,
+    config: &AnalysisConfig,
+) -> Diagnosis {
+    let spectra = e.spectra(block.shaft_hz);
+    decide(block, &spectra, e.averages(), bearing, config, None)
+}
+
 /// A weak inner-race impulse train (BPFI, amplitude-modulated at f_r) in white noise.
 fn weak_fault_block(k: u64, fs: f64, n: usize, bpfi: f64, fr: f64, amplitude: f64) -> Vec<f64> {
     let train = ImpulseTrain {
@@ -145,14 +158,7 @@ fn noise_stays_none_and_a_weak_fault_emerges_only_in_the_average() {
             let one = decide(&block, &block.paths, 1.0, &bearing, &config, None);
             single_named += usize::from(one.fault != Fault::None);
             e.update(k as f64, fr, 0.0, 1.0, &block.paths);
-            let acc = decide(
-                &block,
-                &e.spectra(fr),
-                e.averages(),
-                &bearing,
-                &config,
-                None,
-            );
+            let acc = decide_accumulated(&e, &block, &bearing, &config);
             if amplitude == 0.0 {
                 assert_eq!(acc.fault, Fault::None, "hop {k}: {}", acc.reason);
             }
@@ -180,3 +186,49 @@ fn noise_stays_none_and_a_weak_fault_emerges_only_in_the_average() {
 
 /// Impulse amplitude (noise sigma 1) too weak for one block, clear in 12.
 const WEAK: f64 = 1.9;
+
+/// A healthy machine whose vibration repeats exactly every second (as bearing_loadgen
+/// loops one second of noise; a frozen sensor buffer, a strictly periodic machine): the
+/// hops add the same cells, so the average is one spectrum's scatter, not n averages.
+/// Measured before the floor's own count of averages: inner race named from hop 12
+/// (6 s, 12 averages by the weights) on this seed.
+#[test]
+fn a_signal_that_repeats_every_second_stays_none_for_120_s_of_hops() {
+    let bearing = Catalog::builtin().get("SKF-6205").unwrap().clone();
+    let (fs, fr) = (25_600.0, 1797.0 / 60.0);
+    let n = 25_600usize;
+    let config = AnalysisConfig::default();
+    let shaft: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (1..=3)
+                .map(|h| (std::f64::consts::TAU * f64::from(h) * fr * t).cos() / f64::from(h))
+                .sum()
+        })
+        .collect();
+    let second = sum(&[&white_noise(n, 2.0, 8), &shaft]);
+    let looped: Vec<f64> = second.iter().chain(&second).copied().collect();
+    let mut e = Evidence::new(EvidenceConfig::default());
+    for k in 0..240usize {
+        let start = (k * n / 2) % n;
+        let x = &looped[start..start + n];
+        let block =
+            block_spectra(x, fs, Unit::MetersPerSecondSquared, fr, &bearing, &config).unwrap();
+        e.update(0.5 * k as f64 + 1.0, fr, 50.0, 1.0, &block.paths);
+        let acc = decide_accumulated(&e, &block, &bearing, &config);
+        assert_eq!(acc.fault, Fault::None, "hop {k}: {}", acc.reason);
+        if k >= 20 {
+            // the weights count ~20 averages and more; the floor shows about two (the
+            // Hann window of a shifted period mixes each cell with its neighbours)
+            for p in &acc.paths {
+                assert!(
+                    p.thresholds.averages < 4.0,
+                    "hop {k} {}: {:?}",
+                    p.name,
+                    p.thresholds
+                );
+            }
+        }
+    }
+    assert!(e.averages() > 100.0, "{}", e.averages());
+}

@@ -1,6 +1,6 @@
 //! One vibration channel of the monitor: its rolling window, the evidence accumulated
 //! over hops, the alarm with hysteresis, and the messages built from it (FaultSeverity,
-//! DiagnosticSpectrum, DiagnosticStatus).
+//! DiagnosticSpectrum; its DiagnosticStatus: `channel_status`).
 //!
 //! Each hop: the block's per-path envelope spectra feed the channel's [`Evidence`]
 //! (orders of the shaft speed, forgetting time `evidence_time_s`; a speed or load jump
@@ -17,21 +17,39 @@ use crate::diagnosis::levels::iso_index;
 use crate::diagnosis::severity::level_of;
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
 use crate::monitor::{
-    continuity_problem, InputProblem, InputQuality, Latch, ProblemLevel, RollingWindow,
-    WindowConfig,
+    continuity_problem, InputQuality, Latch, RollingWindow, SpeedTrack, WindowConfig,
 };
 use crate::ros::diagnostics::AnalysisFailures;
 use crate::ros::messages::builtin_interfaces::Time;
-use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity};
+use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed};
 use crate::ros::reports::MarkedLine;
 
 use super::expectations::ExpectationCache;
 use super::hop_report::{
     fault_name, inner_race_slip, level_byte, level_text, model_lines, spectra,
 };
+use super::hop_speed::{ChannelSpeed, HopSkipped};
 use super::params::MonitorSettings;
+
+/// Slip searched around the kinematic fault lines (the library's default is 3 %): the
+/// monitor measures the speed on every hop, so the slip is the bearing's own (1-2 %);
+/// at 1 s windows (1 Hz bins) a wider search let one family's comb sit on another's
+/// lines (fan-end IR014: a BPFO comb at slip 0.970 on BPFI's shaft sidebands).
+const MONITOR_SLIP: f64 = 0.02;
+
+/// The analysis settings of every hop. The speed input is used as it is: a refinement per
+/// 1 s window would move the orders grid of the accumulated evidence from hop to hop
+/// (measured: 15 instead of 13 disagreements in tests/monitor_verdict.rs); the speed from
+/// the vibration is `speed_input: estimate`.
+fn monitor_config() -> AnalysisConfig {
+    AnalysisConfig {
+        slip_min: 1.0 - MONITOR_SLIP,
+        slip_max: 1.0 + MONITOR_SLIP,
+        speed_refine_range: 0.0,
+        ..AnalysisConfig::default()
+    }
+}
 
 /// The latest result of a channel, for /diagnostics.
 #[derive(Debug, Clone)]
@@ -65,6 +83,8 @@ pub struct HopOutput {
     pub severity: FaultSeverity,
     /// Raw and envelope spectra (empty when not published).
     pub spectra: Vec<DiagnosticSpectrum>,
+    /// The speed estimated from the hop's vibration (`speed_estimate`), when estimated.
+    pub speed_estimate: Option<ShaftSpeed>,
 }
 
 /// A vibration channel (`frame_id`).
@@ -90,6 +110,8 @@ pub struct Channel {
     pub latencies_ms: Vec<f64>,
     /// Problems of this channel's input (bounded tally, see [`InputQuality`]).
     pub quality: InputQuality,
+    /// The speed of its hops: estimate, order tracking.
+    pub speed: ChannelSpeed,
 }
 
 /// Problems younger than this show in a channel's /diagnostics message and level [s]
@@ -117,6 +139,7 @@ impl Channel {
             last_error: None,
             latencies_ms: Vec::new(),
             quality: InputQuality::default(),
+            speed: ChannelSpeed::new(s),
         }
     }
 
@@ -127,10 +150,11 @@ impl Channel {
     }
 
     /// Appends a batch (samples in m/s^2, first at `stamp_s`); when a hop is due, runs
-    /// the diagnosis at `rpm` and returns the messages to publish. `arrived` (wall-clock
+    /// the diagnosis at the speed of `speed` (None: stale; see [`ChannelSpeed::hop`]) and
+    /// returns the messages to publish. `arrived` (wall-clock
     /// arrival of the batch) feeds the hop-latency figures; `None` records none (replay).
     /// Stream problems (gap, rate change, duplicate or out-of-order stamp) and a due hop
-    /// without a fresh speed (`rpm` None) are counted in `quality` at `now_s`.
+    /// without a fresh speed are counted in `quality` at `now_s`.
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
@@ -139,7 +163,7 @@ impl Channel {
         stamp_s: f64,
         rate_hz: f64,
         samples: &[f64],
-        rpm: Option<f64>,
+        speed: Option<&SpeedTrack>,
         bearing: &Bearing,
         settings: &MonitorSettings,
         cache: &ExpectationCache,
@@ -155,28 +179,32 @@ impl Channel {
         let bins = (settings.model_speed_bin_rpm, settings.model_load_bin_n);
         if self.hops == 0 && settings.use_model {
             // ask for the model early, so that the first hop has its prediction
-            if let Some(rpm) = rpm.filter(|r| *r > 0.0) {
+            if let Some(rpm) = self.speed.expected_rpm(speed, settings) {
                 let _ = cache.get_or_request(bearing, rpm, settings.load_n, rate_hz, bins);
             }
         }
         let (end_s, block) = self.window.take_if_due()?;
-        let Some(rpm) = rpm else {
-            self.quality.record(InputProblem::SpeedMissing, now_s);
-            return None;
+        let hop = match self.speed.hop(block, rate_hz, end_s, speed, settings) {
+            Ok(hop) => hop,
+            Err(HopSkipped::Problem(p)) => {
+                self.quality.record(p, now_s);
+                return None;
+            }
+            // a stopped shaft (0 r/min) is flagged where the speed arrives
+            Err(HopSkipped::Stopped | HopSkipped::Waiting) => return None,
         };
-        // a stopped shaft (0 r/min) is flagged where the speed arrives
-        let rpm = Some(rpm).filter(|r| *r > 0.0)?;
-        let shaft_hz = rpm / 60.0;
+        let (block, fs, shaft_hz) = (hop.samples, hop.fs, hop.shaft_hz);
+        let rpm = shaft_hz * 60.0;
         let prediction = if settings.use_model {
             cache.get_or_request(bearing, rpm, settings.load_n, rate_hz, bins)
         } else {
             None
         };
         let expectation = prediction.as_ref().map(|p| &p.expectation);
-        let config = AnalysisConfig::default();
+        let config = monitor_config();
         let unit = Unit::MetersPerSecondSquared;
         let spectra_of_block =
-            match diagnosis::block_spectra(&block, rate_hz, unit, shaft_hz, bearing, &config) {
+            match diagnosis::block_spectra(&block, fs, unit, shaft_hz, bearing, &config) {
                 Ok(s) => s,
                 Err(e) => {
                     self.failures.record(now_s, e.to_string());
@@ -185,7 +213,13 @@ impl Channel {
                 }
             };
         self.failures.succeeded();
-        let restart = self.evidence.update(
+        let update = if hop.order_tracked {
+            Evidence::update_in_orders
+        } else {
+            Evidence::update
+        };
+        let restart = update(
+            &mut self.evidence,
             end_s,
             shaft_hz,
             settings.load_n,
@@ -218,7 +252,7 @@ impl Channel {
             bearing,
             shaft_hz,
             &spectra_of_block.accel,
-            rate_hz,
+            fs,
             inner_race_slip(&d),
         );
         let mut severity = self.report(&d, header.clone(), bearing, rpm, settings);
@@ -234,7 +268,7 @@ impl Channel {
         }
         let spectra = if settings.publish_spectrum {
             let max_bins = settings.spectrum_max_bins;
-            spectra(&block, rate_hz, &d, header, &severity, &lines, max_bins)
+            spectra(&block, fs, &d, header.clone(), &severity, &lines, max_bins)
         } else {
             Vec::new()
         };
@@ -245,7 +279,12 @@ impl Channel {
                 self.latencies_ms.drain(..5_000);
             }
         }
-        Some(HopOutput { severity, spectra })
+        let speed_estimate = self.speed.estimate_message(header.stamp, &self.frame_id);
+        Some(HopOutput {
+            severity,
+            spectra,
+            speed_estimate,
+        })
     }
 
     /// The FaultSeverity of the hop: the latched fault and level (hysteresis on the
@@ -316,101 +355,5 @@ impl Channel {
             evidence_age_s: self.evidence.age_s(),
         });
         m
-    }
-
-    /// p50 / p99 / max hop latency [ms].
-    pub fn latency_figures(&self) -> Option<(f64, f64, f64)> {
-        let mut v = self.latencies_ms.clone();
-        if v.is_empty() {
-            return None;
-        }
-        v.sort_by(f64::total_cmp);
-        let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
-        Some((at(0.5), at(0.99), at(1.0)))
-    }
-
-    /// The /diagnostics status of this channel at `now_s`: STALE when an input stopped;
-    /// input problems of the last [`PROBLEM_HOLD_S`] (this channel's and the node's
-    /// `shared` ones) raise the level to WARN / ERROR and lead the message.
-    pub fn status(
-        &self,
-        name: &str,
-        stale: Option<&str>,
-        shared: &InputQuality,
-        now_s: f64,
-    ) -> DiagnosticStatus {
-        let mut quality = self.quality.clone();
-        quality.merge(shared);
-        let (level, message) = match (stale, &self.last) {
-            (Some(why), _) => (DiagnosticStatus::STALE, why.to_string()),
-            (None, None) => (
-                DiagnosticStatus::OK,
-                "waiting for the first full window".into(),
-            ),
-            (None, Some(r)) => (r.level, r.message.clone()),
-        };
-        let (level, message) = match quality.recent(now_s, PROBLEM_HOLD_S) {
-            Some((worst, problems)) => {
-                let floor = match worst {
-                    ProblemLevel::Warn => DiagnosticStatus::WARN,
-                    ProblemLevel::Error => DiagnosticStatus::ERROR,
-                };
-                let level = if level == DiagnosticStatus::STALE {
-                    level
-                } else {
-                    level.max(floor)
-                };
-                (level, format!("input problems: {problems} | {message}"))
-            }
-            None => (level, message),
-        };
-        let (level, message) = match self.failures.status(now_s, PROBLEM_HOLD_S) {
-            Some((floor, failed)) if level != DiagnosticStatus::STALE => {
-                (level.max(floor), format!("{failed} | {message}"))
-            }
-            _ => (level, message),
-        };
-        let r = self.last.as_ref();
-        let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
-            .with_value("fault", r.map_or("none", |r| r.fault))
-            .with_value("evidence_fault", r.map_or("none", |r| r.evidence_fault))
-            .with_value(
-                "confidence",
-                format!("{:.3}", r.map_or(0.0, |r| r.confidence)),
-            )
-            .with_value("severity", format!("{:.3}", r.map_or(0.0, |r| r.severity)))
-            .with_value("shaft_rpm", format!("{:.1}", r.map_or(0.0, |r| r.rpm)))
-            .with_value(
-                "expected_bpfi_hz",
-                format!("{:.3}", r.map_or(0.0, |r| r.bpfi_hz)),
-            )
-            .with_value("model_prediction", r.is_some_and(|r| r.model_used))
-            .with_value(
-                "evidence_averages",
-                format!("{:.1}", r.map_or(0.0, |r| r.averages)),
-            )
-            .with_value(
-                "evidence_age_s",
-                format!("{:.1}", r.map_or(0.0, |r| r.evidence_age_s)),
-            )
-            .with_value("evidence_restarts", self.evidence_restarts)
-            .with_value("hops", self.hops)
-            .with_value("failed_hops", self.failures.total);
-        if let Some(why) = &self.last_restart {
-            s = s.with_value("evidence_last_restart", why);
-        }
-        if let Some((p50, p99, max)) = self.latency_figures() {
-            s = s
-                .with_value("hop_latency_p50_ms", format!("{p50:.2}"))
-                .with_value("hop_latency_p99_ms", format!("{p99:.2}"))
-                .with_value("hop_latency_max_ms", format!("{max:.2}"));
-        }
-        if let Some(e) = &self.last_error {
-            s = s.with_value("last_error", e);
-        }
-        for (key, value) in quality.key_values() {
-            s = s.with_value(&key, value);
-        }
-        s
     }
 }

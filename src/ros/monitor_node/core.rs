@@ -9,24 +9,26 @@ use std::time::Instant;
 use crate::bearing::Bearing;
 use crate::monitor::{
     check_assembled_batch, check_vibration_batch, BatchLimits, CheckedBatch, Freshness, ImuBatcher,
-    InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedUnit,
+    InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedTrack, SpeedUnit,
 };
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
-use crate::ros::messages::sensor_msgs::Imu;
+use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::{Float64, Header};
-use crate::ros::messages::{ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 
 use super::analysis::{Channel, HopOutput};
 use super::expectations::ExpectationCache;
 use super::params::{resolve_bearing, MonitorSettings};
+use super::speed_sources::{joint_speed_rad_s, pulse_times_s, stamp_s, SpeedInput, JOINT_UNIT};
 
-/// The monitor's state: a rolling window per channel, the latest shaft speed, input
-/// freshness, the bearing and the model-expectation cache.
+/// The monitor's state: a rolling window per channel, the measured shaft speed (samples
+/// or pulses of the last seconds, [`SpeedTrack`]), input freshness, the bearing and the
+/// model-expectation cache.
 pub struct MonitorCore {
     applied: MonitorSettings,
     channels: BTreeMap<String, Channel>,
-    rpm: Option<f64>,
+    track: SpeedTrack,
     speed: Freshness,
     vibration: Freshness,
     cache: ExpectationCache,
@@ -40,12 +42,20 @@ pub struct MonitorCore {
 impl MonitorCore {
     /// A monitor with `settings` (their bearing must resolve) and the expectation `cache`
     /// ([`ExpectationCache::start`] live, [`ExpectationCache::blocking`] for replay).
+    /// `speed_input: estimate` needs `nominal_rpm`.
     pub fn new(settings: MonitorSettings, cache: ExpectationCache) -> Result<Self, String> {
         let bearing = resolve_bearing(&settings.bearing, &settings.bearing_geometry)?;
+        if SpeedInput::of(&settings.speed_input) == SpeedInput::Estimate
+            && settings.nominal_rpm <= 0.0
+        {
+            return Err(
+                "speed_input: estimate needs nominal_rpm (the nameplate speed, r/min)".into(),
+            );
+        }
         Ok(MonitorCore {
             applied: settings,
             channels: BTreeMap::new(),
-            rpm: None,
+            track: SpeedTrack::default(),
             speed: Freshness::default(),
             vibration: Freshness::default(),
             cache,
@@ -134,22 +144,44 @@ impl MonitorCore {
 
     /// A ShaftSpeed arrived at `now_s`: NaN, negative, absurd and unconfirmed jumped
     /// speeds are dropped and counted; 0 r/min is taken (analysis paused) and flagged.
+    /// Stamped samples are interpolated between (an unset stamp: held).
     pub fn on_shaft_speed(&mut self, m: &ShaftSpeed, now_s: f64) {
-        self.on_speed(m.rpm, SpeedUnit::Rpm, now_s);
+        self.on_speed(m.rpm, SpeedUnit::Rpm, stamp_s(&m.header.stamp), now_s);
     }
 
-    /// A Float64 speed in `speed_unit` arrived at `now_s` (checked as a ShaftSpeed).
+    /// A Float64 speed in `speed_unit` arrived at `now_s` (checked as a ShaftSpeed, held).
     pub fn on_speed_f64(&mut self, m: &Float64, now_s: f64) {
-        self.on_speed(m.data, self.applied.speed_unit, now_s);
+        self.on_speed(m.data, self.applied.speed_unit, None, now_s);
     }
 
-    fn on_speed(&mut self, value: f64, unit: SpeedUnit, now_s: f64) {
+    /// A JointState arrived at `now_s`: the velocity of `speed_joint` [rad/s], checked as
+    /// a ShaftSpeed; one without that joint is counted as unusable.
+    pub fn on_joint_state(&mut self, m: &JointState, now_s: f64) {
+        match joint_speed_rad_s(m, &self.applied.speed_joint) {
+            Ok(v) => self.on_speed(v, JOINT_UNIT, stamp_s(&m.header.stamp), now_s),
+            Err(problem) => self.quality.record(problem, now_s),
+        }
+    }
+
+    /// TachometerPulses arrived at `now_s`: the pulses join the track (windows take their
+    /// profile from them); the speed of the newest intervals is checked as a ShaftSpeed.
+    pub fn on_tacho(&mut self, m: &TachometerPulses, now_s: f64) {
+        let times = match pulse_times_s(m) {
+            Ok(t) => t,
+            Err(problem) => return self.quality.record(problem, now_s),
+        };
+        if let Some(rpm) = self.track.push_pulses(&times, m.pulses_per_revolution) {
+            self.on_speed(rpm, SpeedUnit::Rpm, None, now_s);
+        }
+    }
+
+    fn on_speed(&mut self, value: f64, unit: SpeedUnit, stamp_s: Option<f64>, now_s: f64) {
         match self
             .speed_filter
             .check(value, unit, &SpeedLimits::default())
         {
             Ok(accepted) => {
-                self.rpm = Some(accepted.rpm);
+                self.track.push_sample(stamp_s, accepted.rpm);
                 self.speed.arrived(now_s);
                 if let Some(flag) = accepted.flag {
                     self.quality.record(flag, now_s);
@@ -211,16 +243,15 @@ impl MonitorCore {
             channel.quality.record(flag, now_s);
         }
         // a speed older than stale_timeout_s is not used: the hop is skipped and counted
-        let rpm = self
-            .rpm
-            .filter(|_| !self.speed.is_stale(now_s, settings.stale_timeout_s));
+        let track =
+            Some(&self.track).filter(|_| !self.speed.is_stale(now_s, settings.stale_timeout_s));
         channel.push(
             arrived,
             now_s,
             stamp_s,
             rate,
             &batch.samples,
-            rpm,
+            track,
             &self.bearing,
             settings,
             &self.cache,
@@ -231,9 +262,11 @@ impl MonitorCore {
     /// STALE when an input is older than `stale_timeout_s`.
     pub fn diagnostics(&self, node_name: &str, stamp: Time, now_s: f64) -> DiagnosticArray {
         let timeout = self.applied.stale_timeout_s;
+        // with speed_input estimate the speed comes with the vibration
+        let estimated = SpeedInput::of(&self.applied.speed_input) == SpeedInput::Estimate;
         let stale = match (
             self.vibration.is_stale(now_s, timeout),
-            self.speed.is_stale(now_s, timeout),
+            self.speed.is_stale(now_s, timeout) && !estimated,
         ) {
             (true, true) => Some("no vibration and no shaft speed"),
             (true, false) => Some("no vibration"),

@@ -4,7 +4,7 @@
 
 use crate::bearing::{fault_frequencies, Bearing};
 use crate::diagnosis::{Diagnosis, Fault, FaultFamily, Level};
-use crate::dsp::{amplitude_spectrum, tone_amplitude, Spectrum, Window};
+use crate::dsp::{amplitude_spectrum, tone_amplitudes, Spectrum, Window};
 use crate::model::expected_line_frequencies;
 use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity};
@@ -74,19 +74,23 @@ pub fn model_lines(
             )
         }
     };
-    names
+    let lines: Vec<(String, f64, f64)> = names
         .into_iter()
         .zip(orders)
         .zip(expected)
         .filter(|((_, order), _)| order * shaft_hz < 0.45 * fs)
-        .map(|((name, order), expected)| {
-            let hz = order * shaft_hz;
-            ReportLine {
-                measured: tone_amplitude(accel, fs, hz * slip),
-                name,
-                hz,
-                expected,
-            }
+        .map(|((name, order), expected)| (name, order * shaft_hz, expected))
+        .collect();
+    let at: Vec<f64> = lines.iter().map(|l| l.1 * slip).collect();
+    let measured = tone_amplitudes(accel, fs, &at);
+    lines
+        .into_iter()
+        .zip(measured)
+        .map(|((name, hz, expected), measured)| ReportLine {
+            measured,
+            name,
+            hz,
+            expected,
         })
         .collect()
 }

@@ -1,7 +1,8 @@
 //! The `bearing_monitor` node: subscribes to `vibration` (VibrationBatch, or
-//! sensor_msgs/Imu on `imu`) and `shaft_speed` (ShaftSpeed, or std_msgs/Float64 with a
-//! unit), keeps a rolling window per channel, diagnoses each hop and publishes
-//! `fault_severity`, `spectrum` and `/diagnostics`. All names are relative, so `__ns`
+//! sensor_msgs/Imu on `imu`) and the speed of `speed_input` ([`speed_sources`]:
+//! `shaft_speed` as ShaftSpeed or std_msgs/Float64, `joint_states`, `tacho`, or none
+//! with `estimate`), keeps a rolling window per channel, diagnoses each hop and publishes
+//! `fault_severity`, `spectrum`, `speed_estimate` (with `nominal_rpm`) and `/diagnostics`. All names are relative, so `__ns`
 //! and remapping work. Parameters: see [`params`] and params/monitor.yaml; with
 //! `use_sim_time:=true` the monitor's time (staleness, /diagnostics stamps) is the latest
 //! `/clock` (rosgraph_msgs/Clock, e.g. from `bearing_play`). The logic is [`core`].
@@ -14,13 +15,17 @@
 //! [`managed`]) drives from the lifecycle_msgs services.
 
 pub mod analysis;
+mod channel_status;
 pub mod clock;
 pub mod core;
 pub mod expectations;
 pub mod hop_report;
+pub mod hop_speed;
 pub mod managed;
 pub mod params;
 pub mod pool;
+pub mod speed_estimator;
+pub mod speed_sources;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -34,9 +39,11 @@ use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::endpoints::{announce_ready, publisher, ready_line, subscription};
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::rosgraph_msgs::Clock;
-use crate::ros::messages::sensor_msgs::Imu;
+use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
-use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{
+    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+};
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
 use crate::ros::reports;
@@ -46,6 +53,7 @@ use self::clock::MonitorClock;
 use expectations::ExpectationCache;
 use params::{declared, validate, MonitorSettings};
 use pool::{AnalysisPool, Input};
+use speed_sources::SpeedInput;
 
 /// Messages a worker's queue holds per shard before the subscription waits (DDS then
 /// sheds from its keep-last history): one round of batches of the shard's channels.
@@ -63,6 +71,7 @@ pub fn analysis_threads(s: &MonitorSettings) -> usize {
 struct HopPublishers {
     severity: Publisher<FaultSeverity>,
     spectrum: Publisher<DiagnosticSpectrum>,
+    speed_estimate: Publisher<ShaftSpeed>,
     json: bool,
     /// Off while the node is not active (hops still queued then are not published).
     active: AtomicBool,
@@ -77,6 +86,11 @@ impl HopPublishers {
             println!("{}", reports::fault_severity_json(&out.severity));
             for s in &out.spectra {
                 println!("{}", reports::diagnostic_spectrum_summary_json(s));
+            }
+        }
+        if let Some(m) = out.speed_estimate {
+            if let Err(e) = self.speed_estimate.publish(m) {
+                eprintln!("warning: speed estimate not sent: {e:?}");
             }
         }
         if let Err(e) = self.severity.publish(out.severity) {
@@ -146,6 +160,7 @@ pub fn configure(node: &mut Node, w: &Wiring) -> anyhow::Result<Configured> {
     let hops = Arc::new(HopPublishers {
         severity: publisher(node, setup, ros, "fault_severity", &out_qos)?,
         spectrum: publisher(node, setup, ros, "spectrum", &out_qos)?,
+        speed_estimate: publisher(node, setup, ros, "speed_estimate", &out_qos)?,
         json: w.json,
         active: AtomicBool::new(false),
     });
@@ -194,18 +209,28 @@ pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<A
             Input::Vibration(m, Instant::now())
         }));
     }
-    if start.speed_input == "float64" {
-        let sub = subscription::<Float64>(node, setup, ros, "shaft_speed", &input_qos)?;
-        tasks.push(spawn_each(
-            &w.rt,
-            sub,
-            "Float64 speed",
-            pool,
-            Input::SpeedF64,
-        ));
-    } else {
-        let sub = subscription::<ShaftSpeed>(node, setup, ros, "shaft_speed", &input_qos)?;
-        tasks.push(spawn_each(&w.rt, sub, "ShaftSpeed", pool, Input::Speed));
+    let speed_input = SpeedInput::of(&start.speed_input);
+    if let Some(topic) = speed_input.topic() {
+        let q = &input_qos;
+        let (rt, p) = (&w.rt, pool);
+        tasks.push(match speed_input {
+            SpeedInput::Float64 => {
+                let sub = subscription::<Float64>(node, setup, ros, topic, q)?;
+                spawn_each(rt, sub, "Float64 speed", p, Input::SpeedF64)
+            }
+            SpeedInput::JointState => {
+                let sub = subscription::<JointState>(node, setup, ros, topic, q)?;
+                spawn_each(rt, sub, "JointState", p, Input::Joint)
+            }
+            SpeedInput::Tacho => {
+                let sub = subscription::<TachometerPulses>(node, setup, ros, topic, q)?;
+                spawn_each(rt, sub, "TachometerPulses", p, Input::Tacho)
+            }
+            SpeedInput::ShaftSpeed | SpeedInput::Estimate => {
+                let sub = subscription::<ShaftSpeed>(node, setup, ros, topic, q)?;
+                spawn_each(rt, sub, "ShaftSpeed", p, Input::Speed)
+            }
+        });
     }
     // use_sim_time: our own rosgraph_msgs/Clock subscription (ros2-client's /clock reader
     // uses builtin_interfaces/Time, which a ROS /clock publisher never matches)

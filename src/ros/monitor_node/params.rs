@@ -10,7 +10,9 @@ use crate::ros::node::{catalog_bearing, positive, NodeSettings};
 /// Vibration input types.
 pub const VIBRATION_INPUTS: [&str; 2] = ["vibration_batch", "imu"];
 /// Speed input types.
-pub const SPEED_INPUTS: [&str; 2] = ["shaft_speed", "float64"];
+pub const SPEED_INPUTS: [&str; 5] = ["shaft_speed", "float64", "joint_state", "tacho", "estimate"];
+/// When hops are analysed in orders (resampled to constant shaft angle).
+pub const ORDER_TRACKING: [&str; 3] = ["auto", "always", "off"];
 
 /// Every parameter of the monitor with its default (documented in params/monitor.yaml).
 pub fn declared() -> Vec<(&'static str, ParameterValue)> {
@@ -26,6 +28,11 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("imu_batch_size", Integer(256)),
         ("speed_input", Str("shaft_speed".into())),
         ("speed_unit", Str("rpm".into())),
+        ("speed_joint", Str(String::new())),
+        ("nominal_rpm", Double(0.0)),
+        ("speed_search_fraction", Double(0.15)),
+        ("order_tracking", Str("auto".into())),
+        ("order_tracking_speed_change", Double(0.02)),
         ("load_n", Double(50.0)),
         ("use_model", Boolean(true)),
         ("model_speed_bin_rpm", Double(30.0)),
@@ -89,6 +96,19 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
             Err(format!("{name} must be 1..=1000, got {n}"))
         }
         ("warn_defect_um", Double(v)) => positive(name, *v, 1e4),
+        ("speed_joint", Str(s)) if s.len() > 256 || s.chars().any(char::is_control) => Err(
+            format!("speed_joint must be a joint name (<= 256 characters, no control characters), got {s:?}"),
+        ),
+        ("nominal_rpm", Double(v)) if !(v.is_finite() && (0.0..=1e5).contains(v)) => Err(format!(
+            "nominal_rpm must be 0 (not set) ..= 1e5 r/min, got {v}"
+        )),
+        ("speed_search_fraction", Double(v)) if !(*v > 0.0 && *v < 0.5) => Err(format!(
+            "speed_search_fraction must be in (0, 0.5), got {v}"
+        )),
+        ("order_tracking", Str(s)) if !ORDER_TRACKING.contains(&s.as_str()) => Err(format!(
+            "order_tracking must be one of {ORDER_TRACKING:?}, got {s:?}"
+        )),
+        ("order_tracking_speed_change", Double(v)) => positive(name, *v, 1.0),
         ("analysis_threads", Integer(n)) if !(0..=256).contains(n) => Err(format!(
             "analysis_threads must be 0 (the cores) ..= 256, got {n}"
         )),
@@ -164,6 +184,17 @@ pub struct MonitorSettings {
     pub speed_input: String,
     /// Unit of a float64 speed.
     pub speed_unit: SpeedUnit,
+    /// JointState joint whose velocity is the shaft speed (empty: the first with one).
+    pub speed_joint: String,
+    /// Nameplate speed [r/min] around which the speed is estimated from the vibration
+    /// (0: no estimate, unless `speed_input` is `estimate`, which needs it).
+    pub nominal_rpm: f64,
+    /// Relative half-width of the estimate's search around the nameplate speed.
+    pub speed_search_fraction: f64,
+    /// `auto`, `always` or `off`: when hops are analysed in orders.
+    pub order_tracking: String,
+    /// Speed change within a window ((max - min) / mean) above which `auto` tracks orders.
+    pub order_tracking_speed_change: f64,
     /// Radial load for the model prediction [N].
     pub load_n: f64,
     /// Compute model predictions (else kinematic expectation only).
@@ -217,6 +248,11 @@ impl Default for MonitorSettings {
             imu_batch_size: 256,
             speed_input: String::new(),
             speed_unit: SpeedUnit::Rpm,
+            speed_joint: String::new(),
+            nominal_rpm: 0.0,
+            speed_search_fraction: 0.15,
+            order_tracking: String::new(),
+            order_tracking_speed_change: 0.02,
             load_n: 50.0,
             use_model: true,
             model_speed_bin_rpm: 30.0,
@@ -287,6 +323,11 @@ impl NodeSettings for MonitorSettings {
                     self.speed_unit = u;
                 }
             }
+            ("speed_joint", Str(s)) => self.speed_joint.clone_from(s),
+            ("nominal_rpm", Double(v)) => self.nominal_rpm = *v,
+            ("speed_search_fraction", Double(v)) => self.speed_search_fraction = *v,
+            ("order_tracking", Str(s)) => self.order_tracking.clone_from(s),
+            ("order_tracking_speed_change", Double(v)) => self.order_tracking_speed_change = *v,
             ("load_n", Double(v)) => self.load_n = *v,
             ("use_model", Boolean(b)) => self.use_model = *b,
             ("model_speed_bin_rpm", Double(v)) => self.model_speed_bin_rpm = *v,
@@ -312,73 +353,4 @@ impl NodeSettings for MonitorSettings {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn defaults_pass_and_bad_values_are_refused_with_a_reason() {
-        for (name, value) in declared() {
-            assert_eq!(validate(name, &value), Ok(()), "{name}");
-        }
-        let e = validate("hop_s", &ParameterValue::Double(0.0)).unwrap_err();
-        assert!(e.contains("hop_s"), "{e}");
-        assert!(validate("bearing", &ParameterValue::String("NOPE-1".into())).is_err());
-        assert!(validate("speed_unit", &ParameterValue::String("deg".into())).is_err());
-        let mut s = MonitorSettings::default();
-        assert_eq!(s.bearing, "SKF-6205");
-        s.apply("speed_unit", &ParameterValue::String("Hz".into()));
-        let custom = resolve_bearing("SKF-6205", &[9.0, 7.94e-3, 39.04e-3, 0.0]).unwrap();
-        assert_eq!(custom.balls, 9);
-        assert!(resolve_bearing("SKF-6205", &[9.0, 7.94e-3]).is_err());
-        assert!(resolve_bearing("SKF-6205", &[9.5, 7.94e-3, 39.04e-3, 0.0]).is_err());
-        assert!(resolve_bearing("SKF-6205", &[9.0, 50e-3, 39.04e-3, 0.0]).is_err());
-        assert_eq!(s.speed_unit, SpeedUnit::Hz);
-    }
-
-    #[test]
-    fn every_parameter_with_an_invalid_value_has_a_refusal() {
-        use ParameterValue::{DoubleArray, Integer, String as Str};
-        let d = ParameterValue::Double;
-        let refused: Vec<(&str, ParameterValue)> = vec![
-            ("bearing", Str("NOPE-1".into())),
-            ("bearing_geometry", DoubleArray(vec![9.0])),
-            ("window_s", d(0.0)),
-            ("hop_s", d(-1.0)),
-            ("vibration_input", Str("can_bus".into())),
-            ("imu_axis", Str("w".into())),
-            ("imu_batch_size", Integer(1)),
-            ("speed_input", Str("encoder".into())),
-            ("speed_unit", Str("deg/s".into())),
-            ("load_n", d(f64::NAN)),
-            ("model_speed_bin_rpm", d(0.0)),
-            ("model_load_bin_n", d(-5.0)),
-            ("diagnostics_rate_hz", d(1e6)),
-            ("stale_timeout_s", d(f64::INFINITY)),
-            ("spectrum_max_bins", Integer(1 << 20)),
-            ("max_batch_samples", Integer(0)),
-            ("max_channels", Integer(0)),
-            ("input_queue_depth", Integer(-3)),
-            ("evidence_time_s", d(-1.0)),
-            ("evidence_speed_jump", d(0.5)),
-            ("evidence_load_jump", d(0.0)),
-            ("alarm_raise_hops", Integer(0)),
-            ("alarm_clear_hops", Integer(5000)),
-            ("warn_defect_um", d(0.0)),
-            ("analysis_threads", Integer(-1)),
-        ];
-        for (name, value) in &refused {
-            let reason = validate(name, value).expect_err(name);
-            let named = reason.contains(name) || (*name == "bearing" && reason.contains("NOPE-1"));
-            assert!(named, "{name}: the reason does not name it: {reason}");
-        }
-        // booleans have no invalid value (a wrong type is refused by NodeSetup); every
-        // other parameter must be in the table above
-        for (name, value) in declared() {
-            let covered = refused.iter().any(|(n, _)| *n == name);
-            assert!(
-                covered || matches!(value, ParameterValue::Boolean(_)),
-                "{name} has no refusal test"
-            );
-        }
-    }
-}
+mod tests;

@@ -17,9 +17,9 @@ use tokio::sync::mpsc;
 
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
-use crate::ros::messages::sensor_msgs::Imu;
+use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::{Float64, Header};
-use crate::ros::messages::{ShaftSpeed, VibrationBatch};
+use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 
 use super::analysis::HopOutput;
 use super::clock::MonitorClock;
@@ -37,6 +37,27 @@ pub enum Input {
     Speed(ShaftSpeed),
     /// A Float64 speed in `speed_unit`.
     SpeedF64(Float64),
+    /// A JointState (velocity of `speed_joint`).
+    Joint(JointState),
+    /// Tachometer pulses.
+    Tacho(TachometerPulses),
+}
+
+impl Input {
+    fn is_speed(&self) -> bool {
+        !matches!(self, Input::Vibration(..) | Input::Imu(..))
+    }
+
+    /// A copy of a speed input, for the other shards.
+    fn speed_copy(&self) -> Option<Input> {
+        match self {
+            Input::Speed(m) => Some(Input::Speed(m.clone())),
+            Input::SpeedF64(m) => Some(Input::SpeedF64(m.clone())),
+            Input::Joint(m) => Some(Input::Joint(m.clone())),
+            Input::Tacho(m) => Some(Input::Tacho(m.clone())),
+            Input::Vibration(..) | Input::Imu(..) => None,
+        }
+    }
 }
 
 /// Where hop outputs go (called on the worker thread that analysed the hop).
@@ -142,15 +163,12 @@ impl AnalysisPool {
         let k = match &input {
             Input::Vibration(m, _) => self.shard_of(&m.header.frame_id),
             Input::Imu(m, _) => self.shard_of(&m.header.frame_id),
-            Input::Speed(m) => {
+            speed => {
+                debug_assert!(speed.is_speed());
                 for s in &self.shards[1..] {
-                    let _ = s.queue.send(Input::Speed(m.clone())).await;
-                }
-                0
-            }
-            Input::SpeedF64(m) => {
-                for s in &self.shards[1..] {
-                    let _ = s.queue.send(Input::SpeedF64(m.clone())).await;
+                    if let Some(copy) = speed.speed_copy() {
+                        let _ = s.queue.send(copy).await;
+                    }
                 }
                 0
             }
@@ -252,6 +270,14 @@ impl Worker {
                         core.on_speed_f64(&m, now);
                         None
                     }
+                    Input::Joint(m) => {
+                        core.on_joint_state(&m, now);
+                        None
+                    }
+                    Input::Tacho(m) => {
+                        core.on_tacho(&m, now);
+                        None
+                    }
                 }
             };
             if let Some(out) = out {
@@ -262,120 +288,4 @@ impl Worker {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn batch(frame: &str, k: usize, n: usize, fs: f64) -> VibrationBatch {
-        let samples = (0..n)
-            .map(|i| {
-                let t = (k * n + i) as f64 / fs;
-                (0.01 * (2.0 * std::f64::consts::PI * 157.0 * t).sin()) as f32
-            })
-            .collect();
-        let stamp_ns = (100.0 + (k * n) as f64 / fs) * 1e9;
-        VibrationBatch {
-            header: Header::new(Time::from_nanos(stamp_ns as i64), frame),
-            sample_rate: fs,
-            unit: "g".into(),
-            samples,
-        }
-    }
-
-    #[test]
-    fn channels_spread_over_the_workers_keep_their_hop_order() {
-        let settings = MonitorSettings {
-            use_model: false,
-            publish_spectrum: false,
-            max_channels: 5,
-            ..MonitorSettings::default()
-        };
-        let hops = Arc::new(Mutex::new(Vec::<(String, f64)>::new()));
-        let sink: HopSink = {
-            let hops = Arc::clone(&hops);
-            Arc::new(move |out| {
-                let h = &out.severity.header;
-                hops.lock()
-                    .unwrap()
-                    .push((h.frame_id.clone(), h.stamp.to_seconds()));
-            })
-        };
-        let clock = Arc::new(MonitorClock::new(false));
-        let pool = AnalysisPool::start(
-            &settings,
-            Arc::new(Mutex::new(settings.clone())),
-            &ExpectationCache::blocking(),
-            2,
-            4,
-            Arc::clone(&clock),
-            sink,
-        )
-        .unwrap();
-        assert_eq!(pool.threads(), 2);
-        let (fs, n) = (12_000.0, 1_000);
-        for k in 0..24 {
-            pool.dispatch_blocking(Input::Speed(ShaftSpeed {
-                header: Header::default(),
-                rpm: 1797.0,
-            }));
-            for c in 0..6 {
-                let frame = format!("ch{c}");
-                pool.dispatch_blocking(Input::Vibration(batch(&frame, k, n, fs), Instant::now()));
-            }
-        }
-        // shares of max_channels 5 on 2 workers: 3 + 2; the sixth channel is refused
-        let used: Vec<usize> = {
-            let routes = pool.routes.lock().unwrap();
-            (0..2)
-                .map(|k| routes.values().filter(|&&v| v == k).count())
-                .collect()
-        };
-        assert_eq!(used, [3, 2]);
-        let start = Instant::now();
-        while hops.lock().unwrap().len() < 15 && start.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(10));
-        }
-        let hops = hops.lock().unwrap().clone();
-        assert_eq!(hops.len(), 15, "5 channels x 3 hops: {hops:?}");
-        for c in 0..5 {
-            let ends: Vec<f64> = hops
-                .iter()
-                .filter(|(f, _)| *f == format!("ch{c}"))
-                .map(|(_, t)| *t - 100.0)
-                .collect();
-            assert_eq!(ends.len(), 3, "ch{c}: {ends:?}");
-            assert!(
-                ends.windows(2).all(|w| w[0] < w[1]),
-                "ch{c} out of order: {ends:?}"
-            );
-        }
-        let array = pool.diagnostics(
-            "bearing_monitor",
-            "/plant/m1",
-            Time::default(),
-            clock.now_s(),
-        );
-        let mut names: Vec<&str> = array.status.iter().map(|s| s.name.as_str()).collect();
-        names.sort_unstable();
-        let want: Vec<String> = (0..5)
-            .map(|c| format!("bearing_monitor: /plant/m1/ch{c}"))
-            .collect();
-        assert_eq!(names, want);
-        assert!(array
-            .status
-            .iter()
-            .all(|s| s.value("bearing") == Some("SKF-6205")));
-        let refused = array
-            .status
-            .iter()
-            .any(|s| s.message.contains("too many channels"));
-        assert!(refused, "the sixth channel is named as refused");
-    }
-
-    #[test]
-    fn status_names() {
-        assert_eq!(status_name("m", "/", "de"), "m: /de");
-        assert_eq!(status_name("m", "/a/b", "de"), "m: /a/b/de");
-        assert_eq!(status_name("m", "/a/b", ""), "m: /a/b");
-        assert_eq!(status_name("m", "/", ""), "m: /");
-    }
-}
+mod tests;

@@ -1,0 +1,108 @@
+//! The /diagnostics view of one channel: its DiagnosticStatus (level, message, the
+//! latched and accumulated verdicts, evidence, speed and input-quality key values) and
+//! its hop-latency figures.
+
+use super::analysis::{Channel, PROBLEM_HOLD_S};
+use crate::monitor::{InputQuality, ProblemLevel};
+use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
+
+impl Channel {
+    /// p50 / p99 / max hop latency [ms].
+    pub fn latency_figures(&self) -> Option<(f64, f64, f64)> {
+        let mut v = self.latencies_ms.clone();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+        Some((at(0.5), at(0.99), at(1.0)))
+    }
+
+    /// The /diagnostics status of this channel at `now_s`: STALE when an input stopped;
+    /// input problems of the last [`PROBLEM_HOLD_S`] (this channel's and the node's
+    /// `shared` ones) raise the level to WARN / ERROR and lead the message.
+    pub fn status(
+        &self,
+        name: &str,
+        stale: Option<&str>,
+        shared: &InputQuality,
+        now_s: f64,
+    ) -> DiagnosticStatus {
+        let mut quality = self.quality.clone();
+        quality.merge(shared);
+        let (level, message) = match (stale, &self.last) {
+            (Some(why), _) => (DiagnosticStatus::STALE, why.to_string()),
+            (None, None) => (
+                DiagnosticStatus::OK,
+                "waiting for the first full window".into(),
+            ),
+            (None, Some(r)) => (r.level, r.message.clone()),
+        };
+        let (level, message) = match quality.recent(now_s, PROBLEM_HOLD_S) {
+            Some((worst, problems)) => {
+                let floor = match worst {
+                    ProblemLevel::Warn => DiagnosticStatus::WARN,
+                    ProblemLevel::Error => DiagnosticStatus::ERROR,
+                };
+                let level = if level == DiagnosticStatus::STALE {
+                    level
+                } else {
+                    level.max(floor)
+                };
+                (level, format!("input problems: {problems} | {message}"))
+            }
+            None => (level, message),
+        };
+        let (level, message) = match self.failures.status(now_s, PROBLEM_HOLD_S) {
+            Some((floor, failed)) if level != DiagnosticStatus::STALE => {
+                (level.max(floor), format!("{failed} | {message}"))
+            }
+            _ => (level, message),
+        };
+        let r = self.last.as_ref();
+        let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
+            .with_value("fault", r.map_or("none", |r| r.fault))
+            .with_value("evidence_fault", r.map_or("none", |r| r.evidence_fault))
+            .with_value(
+                "confidence",
+                format!("{:.3}", r.map_or(0.0, |r| r.confidence)),
+            )
+            .with_value("severity", format!("{:.3}", r.map_or(0.0, |r| r.severity)))
+            .with_value("shaft_rpm", format!("{:.1}", r.map_or(0.0, |r| r.rpm)))
+            .with_value(
+                "expected_bpfi_hz",
+                format!("{:.3}", r.map_or(0.0, |r| r.bpfi_hz)),
+            )
+            .with_value("model_prediction", r.is_some_and(|r| r.model_used))
+            .with_value(
+                "evidence_averages",
+                format!("{:.1}", r.map_or(0.0, |r| r.averages)),
+            )
+            .with_value(
+                "evidence_age_s",
+                format!("{:.1}", r.map_or(0.0, |r| r.evidence_age_s)),
+            )
+            .with_value("evidence_restarts", self.evidence_restarts)
+            .with_value("hops", self.hops)
+            .with_value("failed_hops", self.failures.total);
+        if let Some(why) = &self.last_restart {
+            s = s.with_value("evidence_last_restart", why);
+        }
+        if let Some((p50, p99, max)) = self.latency_figures() {
+            s = s
+                .with_value("hop_latency_p50_ms", format!("{p50:.2}"))
+                .with_value("hop_latency_p99_ms", format!("{p99:.2}"))
+                .with_value("hop_latency_max_ms", format!("{max:.2}"));
+        }
+        if let Some(e) = &self.last_error {
+            s = s.with_value("last_error", e);
+        }
+        for (key, value) in self.speed.key_values() {
+            s = s.with_value(key, value);
+        }
+        for (key, value) in quality.key_values() {
+            s = s.with_value(&key, value);
+        }
+        s
+    }
+}
