@@ -26,6 +26,7 @@ use std::time::{Duration, Instant};
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::model::Simulation;
+use bearing_monitor::monitor::{hop_stagger, RollingWindow, WindowConfig};
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{ShaftSpeed, VibrationBatch};
@@ -135,9 +136,33 @@ fn wait_for(seen: &Seen, hops: u64, limit: Duration) {
     }
 }
 
-fn expected_hops(settings: &MonitorSettings, channels: usize, seconds: f64) -> u64 {
-    (channels * (((seconds - settings.window_s) / settings.hop_s + 1e-9).floor() as usize + 1))
-        as u64
+/// Hops the monitor owes for `channels` streams of `signal` on `threads` workers: each
+/// worker's k-th channel (channels are dealt to the workers in turn) has its first hop
+/// staggered by `hop_stagger(k)`, so the count is the windows' own, batch by batch.
+fn expected_hops(
+    settings: &MonitorSettings,
+    channels: usize,
+    threads: usize,
+    signal: &Signal,
+) -> u64 {
+    let zeros = vec![0.0; signal.batch];
+    (0..channels)
+        .map(|c| {
+            let mut window = RollingWindow::new(WindowConfig {
+                window_s: settings.window_s,
+                hop_s: settings.hop_s,
+                first_hop_delay: hop_stagger(c / threads.max(1)),
+                ..WindowConfig::default()
+            });
+            (0..signal.batches.len())
+                .filter(|&i| {
+                    let stamp_s = (i * signal.batch) as f64 / signal.fs;
+                    window.push(stamp_s, signal.fs, &zeros).is_ok()
+                        && window.take_if_due().is_some()
+                })
+                .count() as u64
+        })
+        .sum()
 }
 
 fn main() -> anyhow::Result<()> {
@@ -220,7 +245,7 @@ fn main() -> anyhow::Result<()> {
                 p.dispatch_blocking(Input::Vibration(signal.message(c, i), Instant::now()));
             }
         }
-        let expected = expected_hops(&settings, tp_channels, signal_s);
+        let expected = expected_hops(&settings, tp_channels, t, &signal);
         wait_for(&s, expected, Duration::from_secs(600));
         let busy_s = started.elapsed().as_secs_f64();
         println!(
@@ -254,7 +279,7 @@ fn main() -> anyhow::Result<()> {
             s.handed_ns[c][i].store(s.origin.elapsed().as_nanos() as u64, Ordering::Relaxed);
             p.dispatch_blocking(Input::Vibration(signal.message(c, i), Instant::now()));
         }
-        let expected = expected_hops(&settings, channels, signal_s);
+        let expected = expected_hops(&settings, channels, t, &signal);
         wait_for(&s, expected, Duration::from_secs(30));
         let late_s = wall0.elapsed().as_secs_f64() - signal_s - settings.hop_s;
         let mut l = s.latencies_ms.lock().map(|l| l.clone()).unwrap_or_default();

@@ -49,7 +49,11 @@ sleep 3
 t1=$(awk '{print $14 + $15}' "/proc/$monitor/stat") s1=$(date +%s.%N)
 peak_kb=$(awk '/^VmHWM/ {print $2}' "/proc/$monitor/status")
 wait "$watch" 2>/dev/null || true
-expected=$(awk -v c="$channels" -v s="$seconds" 'BEGIN {print c * (int((s - 1.0) / 0.5) + 1)}')
+# the monitor staggers the first hop of all but the first channel of each analysis thread
+# (default one per core) by a fraction of a hop: each of those owes one hop fewer
+threads=$(nproc)
+expected=$(awk -v c="$channels" -v s="$seconds" -v t="$threads" \
+    'BEGIN {staggered = c > t ? c - t : 0; print c * (int((s - 1.0) / 0.5) + 1) - staggered}')
 reported=$(grep -c '] severity ' "$log/watch.log" || true)
 reporting=$(grep '] severity ' "$log/watch.log" | awk '{print $4}' | sort -u | wc -l)
 echo "dds: hops expected=$expected reported=$reported dropped=$((expected - reported)); channels reporting $reporting of $channels"

@@ -63,7 +63,11 @@ mean_cpu=$(awk -v a="$start_ticks" -v b="$end_ticks" -v s="$start_time" -v e="$e
 wait "${pids[1]}" 2>/dev/null || true
 
 # hops: the first window is full after window_s (1 s), then one every hop_s (0.5 s)
-expected=$(awk -v c="$channels" -v s="$seconds" 'BEGIN {print c * (int((s - 1.0) / 0.5) + 1)}')
+# the monitor staggers the first hop of all but the first channel of each analysis thread
+# (default one per core) by a fraction of a hop: each of those owes one hop fewer
+threads=$(nproc)
+expected=$(awk -v c="$channels" -v s="$seconds" -v t="$threads" \
+    'BEGIN {staggered = c > t ? c - t : 0; print c * (int((s - 1.0) / 0.5) + 1) - staggered}')
 reported=$(grep -c '] severity ' "$log/watch.log" || true)
 echo "soak: hops expected=$expected reported=$reported dropped=$((expected - reported)) ($(awk -v e="$expected" -v r="$reported" 'BEGIN {printf "%.1f", 100 * (e - r) / e}') %)"
 grep -o 'msg="[^"]*"' "$log/watch.log" | tail -n 1 | sed 's/^/soak: last diagnostics /'

@@ -13,6 +13,9 @@
     #   Default (not set): the catalog geometry. (An empty YAML list has no ROS type, so leave it out.)
     window_s: 1.0                   # analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
     hop_s: 0.5                      # time between analyses [s], 0 < x <= 60
+    #   The k-th channel of an analysis thread has its first hop (after a start or a gap)
+    #   delayed by frac(k x 0.618) of a hop, so that channels fed by one clock do not all
+    #   fall due on the same batch (their queueing was most of the hop latency).
     reliable: false                 # inputs: false = best effort (REP-2003 sensor data), true = reliable; start-up only
     input_queue_depth: 64           # input history depth (keep last), >= the channels sharing `vibration`, 1..10000; start-up only
     vibration_input: "vibration_batch"  # vibration_batch (topic `vibration`) | imu (sensor_msgs/Imu on `imu`); start-up only

@@ -19,4 +19,4 @@ pub use inputs::{
 };
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
 pub use speed_track::{NoProfile, SpeedTrack};
-pub use window::{BatchRejected, Continuity, RollingWindow, WindowConfig};
+pub use window::{hop_stagger, BatchRejected, Continuity, RollingWindow, WindowConfig};

@@ -9,6 +9,11 @@
 //! after [`RollingWindow::dropped_batch`] the next batch bridges a hole of up to half a
 //! window (the samples on both sides are joined) instead of restarting, so that spoiled
 //! batches now and then never keep the window from filling.
+//!
+//! Channels fed by one clock all fill their windows on the same batch: with
+//! [`WindowConfig::first_hop_delay`] each channel's first hop (after a start or a restart)
+//! waits a fraction of a hop more, so that the hops of many channels are spread over the
+//! hop instead of all falling due together (their queueing was most of the hop latency).
 
 use std::collections::VecDeque;
 use thiserror::Error;
@@ -23,6 +28,17 @@ pub struct WindowConfig {
     /// How far a batch stamp may sit from where the previous batch ended before it
     /// counts as a gap (later) or as a duplicate / out-of-order batch (earlier) [s].
     pub stamp_tolerance_s: f64,
+    /// The first hop after a start waits this fraction of a hop more than the window
+    /// fill, in [0, 1) (see [`hop_stagger`]).
+    pub first_hop_delay: f64,
+}
+
+/// The first-hop delay of the `k`-th channel of a monitor, a fraction of a hop in [0, 1):
+/// the golden-ratio sequence frac(k / phi), which spreads any number of channels nearly
+/// evenly over the hop without knowing how many there will be (0 for the first channel).
+pub fn hop_stagger(k: usize) -> f64 {
+    const INVERSE_GOLDEN_RATIO: f64 = 0.618_033_988_749_894_8;
+    (k as f64 * INVERSE_GOLDEN_RATIO).fract()
 }
 
 impl Default for WindowConfig {
@@ -31,6 +47,7 @@ impl Default for WindowConfig {
             window_s: 1.0,
             hop_s: 0.5,
             stamp_tolerance_s: 2e-3,
+            first_hop_delay: 0.0,
         }
     }
 }
@@ -78,6 +95,9 @@ pub struct RollingWindow {
     /// Stamp of the newest batch's first sample [s].
     last_start_s: Option<f64>,
     since_hop: usize,
+    /// No hop was taken since the start or the last restart: the first one waits for
+    /// the window plus the first-hop delay.
+    first_hop_pending: bool,
     /// A batch was dropped since the last one appended: its hole may be bridged.
     dropped: bool,
 }
@@ -91,6 +111,7 @@ impl RollingWindow {
             next_stamp_s: None,
             last_start_s: None,
             since_hop: 0,
+            first_hop_pending: true,
             dropped: false,
         }
     }
@@ -120,6 +141,7 @@ impl RollingWindow {
         self.next_stamp_s = None;
         self.last_start_s = None;
         self.since_hop = 0;
+        self.first_hop_pending = true;
     }
 
     /// Append a batch whose first sample is at `stamp_s`, sampled at `rate_hz`. The
@@ -183,11 +205,19 @@ impl RollingWindow {
     /// next hop. Returns the stamp of the window's last sample as well.
     pub fn take_if_due(&mut self) -> Option<(f64, Vec<f64>)> {
         let len = self.window_len();
-        if self.samples.len() < len || self.since_hop < self.hop_len() {
+        // before the first hop, since_hop counts every sample since the start
+        let due = if self.first_hop_pending {
+            let delay = self.config.first_hop_delay.clamp(0.0, 1.0) * self.hop_len() as f64;
+            self.since_hop >= len.max(self.hop_len()) + delay.round() as usize
+        } else {
+            self.since_hop >= self.hop_len()
+        };
+        if self.samples.len() < len || !due {
             return None;
         }
         // A burst that brought several hops at once is analysed once: hops are shed, not queued.
         self.since_hop = 0;
+        self.first_hop_pending = false;
         let end = self.next_stamp_s? - 1.0 / self.rate_hz;
         Some((end, self.samples.iter().copied().collect()))
     }
@@ -202,6 +232,49 @@ mod tests {
             window_s: 1.0,
             hop_s: 0.5,
             stamp_tolerance_s: 1e-3,
+            first_hop_delay: 0.0,
+        }
+    }
+
+    /// Stamps (of the last sample) of the hops taken from `secs` of 0.1 s batches at 1 kHz.
+    fn hop_stamps(w: &mut RollingWindow, secs: usize) -> Vec<f64> {
+        let mut stamps = Vec::new();
+        for i in 0..secs * 10 {
+            w.push(i as f64 * 0.1, 1000.0, &[1.0; 100]).unwrap();
+            stamps.extend(w.take_if_due().map(|(end, _)| (end * 10.0).round() / 10.0));
+        }
+        stamps
+    }
+
+    #[test]
+    fn the_first_hop_delay_shifts_every_hop_and_comes_back_after_a_restart() {
+        let plain = hop_stamps(&mut RollingWindow::new(cfg()), 3);
+        assert_eq!(plain, vec![1.0, 1.5, 2.0, 2.5, 3.0]);
+        let delayed_cfg = WindowConfig {
+            first_hop_delay: 0.6,
+            ..cfg()
+        };
+        let mut w = RollingWindow::new(delayed_cfg);
+        // 0.6 of a 0.5 s hop: 0.3 s later, every hop
+        assert_eq!(hop_stamps(&mut w, 3), vec![1.3, 1.8, 2.3, 2.8]);
+        w.reset();
+        assert_eq!(hop_stamps(&mut w, 2), vec![1.3, 1.8]);
+    }
+
+    #[test]
+    fn the_stagger_spreads_channels_over_the_hop() {
+        assert_eq!(hop_stagger(0), 0.0);
+        let mut delays: Vec<f64> = (0..32).map(hop_stagger).collect();
+        assert!(delays.iter().all(|d| (0.0..1.0).contains(d)));
+        delays.sort_by(f64::total_cmp);
+        // of 32 channels, no tenth of the hop holds more than 5 first hops
+        for tenth in 0..10 {
+            let lo = tenth as f64 / 10.0;
+            let n = delays
+                .iter()
+                .filter(|d| (lo..lo + 0.1).contains(*d))
+                .count();
+            assert!((2..=5).contains(&n), "{n} delays in [{lo}, {lo}+0.1)");
         }
     }
 

@@ -119,13 +119,15 @@ pub struct Channel {
 pub const PROBLEM_HOLD_S: f64 = 10.0;
 
 impl Channel {
-    /// A new channel with `window_s` / `hop_s` windows.
-    pub fn new(frame_id: &str, s: &MonitorSettings) -> Channel {
+    /// A new channel with `window_s` / `hop_s` windows whose first hop waits
+    /// `first_hop_delay` of a hop more than the window fill (see [`crate::monitor::hop_stagger`]).
+    pub fn new(frame_id: &str, s: &MonitorSettings, first_hop_delay: f64) -> Channel {
         Channel {
             frame_id: frame_id.to_string(),
             window: RollingWindow::new(WindowConfig {
                 window_s: s.window_s,
                 hop_s: s.hop_s,
+                first_hop_delay,
                 ..WindowConfig::default()
             }),
             evidence: Evidence::new(s.evidence()),

@@ -8,8 +8,9 @@ use std::time::Instant;
 
 use crate::bearing::Bearing;
 use crate::monitor::{
-    check_assembled_batch, check_vibration_batch, BatchLimits, CheckedBatch, Freshness, ImuBatcher,
-    InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedTrack, SpeedUnit,
+    check_assembled_batch, check_vibration_batch, hop_stagger, BatchLimits, CheckedBatch,
+    Freshness, ImuBatcher, InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedTrack,
+    SpeedUnit,
 };
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
@@ -87,8 +88,8 @@ impl MonitorCore {
             || current.hop_s != self.applied.hop_s
             || evidence_changed
         {
-            for c in self.channels.values_mut() {
-                *c = Channel::new(&c.frame_id, current);
+            for (k, c) in self.channels.values_mut().enumerate() {
+                *c = Channel::new(&c.frame_id, current, hop_stagger(k));
             }
         }
         if current.bearing != self.applied.bearing
@@ -227,10 +228,13 @@ impl MonitorCore {
             self.quality.record(problem, now_s);
             return None;
         }
+        // channels fed by one clock would all hop on the same batch: the k-th new channel's
+        // hops are staggered by hop_stagger(k) of a hop
+        let first_hop_delay = hop_stagger(self.channels.len());
         let channel = self
             .channels
             .entry(frame.to_string())
-            .or_insert_with(|| Channel::new(frame, settings));
+            .or_insert_with(|| Channel::new(frame, settings, first_hop_delay));
         let batch = match checked {
             Ok(batch) => batch,
             Err(problem) => {
@@ -280,7 +284,7 @@ impl MonitorCore {
             .map(|c| c.status(&name, stale, &self.quality, now_s))
             .collect();
         if status.is_empty() {
-            let placeholder = Channel::new("", &self.applied);
+            let placeholder = Channel::new("", &self.applied, 0.0);
             status.push(placeholder.status(&name, stale, &self.quality, now_s));
         }
         DiagnosticArray::new(Header::new(stamp, ""), status)

@@ -47,7 +47,9 @@ fn channels_spread_over_the_workers_keep_their_hop_order() {
     .unwrap();
     assert_eq!(pool.threads(), 2);
     let (fs, n) = (12_000.0, 1_000);
-    for k in 0..24 {
+    // 29 batches = 2.42 s: hops at 1.0, 1.5, 2.0 s, and for the channels staggered by
+    // hop_stagger(1) and (2) of the 0.5 s hop (0.31 s, 0.12 s) three hops as well
+    for k in 0..29 {
         pool.dispatch_blocking(Input::Speed(ShaftSpeed {
             header: Header::default(),
             rpm: 1797.0,
