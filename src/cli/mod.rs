@@ -10,4 +10,5 @@ pub mod faults;
 pub mod plot;
 pub mod replay;
 pub mod simulate;
+pub mod simulate_plot;
 pub mod speed_estimate;
