@@ -91,7 +91,7 @@ pub fn envelope_spectrum(
     let range = mask.bin_range(fs, n);
     let df = fs / n as f64;
     let keep = (mask.support_hz() / df).floor() as usize + 1;
-    let m = smooth_size((2 * range.len() + 3).max(2 * keep));
+    let m = fft::fast_len_at_least((2 * range.len() + 3).max(2 * keep));
     if m >= n {
         let env = squared_envelope(signal, fs, band_hz)?;
         return spectrum_of_envelope(&env, fs, mask.support_hz());
@@ -113,21 +113,6 @@ pub fn envelope_spectrum(
     spectrum.step_hz = df;
     spectrum.values.truncate(keep);
     Ok(spectrum)
-}
-
-/// Smallest 2^a 3^b 5^c >= `n` (fast FFT sizes).
-fn smooth_size(n: usize) -> usize {
-    (n.max(1)..)
-        .find(|&c| {
-            let mut r = c;
-            for p in [2, 3, 5] {
-                while r % p == 0 {
-                    r /= p;
-                }
-            }
-            r == 1
-        })
-        .unwrap_or(n)
 }
 
 /// Amplitude spectrum (Hann, mean removed, amplitude-correct) of an envelope (or any

@@ -14,6 +14,24 @@ thread_local! {
     static COMPLEX: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
 }
 
+/// True when `n` is 2^a 3^b 5^c: a length the planners split into fast butterflies
+/// (others need Rader's or Bluestein's algorithm: the whole chain on a 1 s block of
+/// 25568 samples took 1.3x as long as on 25600 here).
+fn is_fast_len(n: usize) -> bool {
+    let mut r = n;
+    for p in [2, 3, 5] {
+        while r % p == 0 {
+            r /= p;
+        }
+    }
+    r == 1
+}
+
+/// Smallest fast FFT length (2^a 3^b 5^c) >= `n`.
+pub fn fast_len_at_least(n: usize) -> usize {
+    (n.max(1)..).find(|&c| is_fast_len(c)).unwrap_or(n)
+}
+
 /// Real-to-complex forward plan of length `n` (output has n/2 + 1 bins).
 pub fn real_forward(n: usize) -> Arc<dyn RealToComplex<f64>> {
     REAL.with(|p| p.borrow_mut().plan_fft_forward(n))
@@ -77,4 +95,22 @@ pub fn ifft_normalized(buffer: &mut [Complex<f64>]) {
     complex_inverse(n).process(buffer);
     let scale = 1.0 / n as f64;
     buffer.iter_mut().for_each(|v| *v *= scale);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_lengths_are_the_next_2_3_5_smooth_number() {
+        assert_eq!(fast_len_at_least(25_568), 25_600);
+        assert_eq!(fast_len_at_least(25_600), 25_600);
+        assert_eq!(fast_len_at_least(0), 1);
+        for n in [7, 97, 1009, 25_567, 65_537] {
+            let hi = fast_len_at_least(n);
+            // fast lengths are dense: within 10 % above any length past 100
+            assert!(is_fast_len(hi) && n <= hi && (n < 100 || (hi as f64) < 1.1 * n as f64));
+            assert!((n..hi).all(|m| !is_fast_len(m)), "{n}");
+        }
+    }
 }
