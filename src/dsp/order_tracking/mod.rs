@@ -17,7 +17,7 @@ mod tacho;
 
 pub use order_spectrum::{envelope_order_spectrum, OrderSpectrum};
 pub use profile::SpeedProfile;
-pub use resample::{resample_to_angle, samples_per_rev_for, AngleSamples};
+pub use resample::{resample_to_angle, resampled_span_rev, samples_per_rev_for, AngleSamples};
 pub use tacho::{clean_pulses, profile_from_pulses};
 
 use thiserror::Error;

@@ -80,10 +80,7 @@ pub fn resample_to_angle(
             "block start {t0_s} s"
         )));
     }
-    // only where the whole kernel lies inside the block (HALF_TAPS samples off each end)
-    let margin_s = HALF_TAPS as f64 / fs;
-    let a0 = profile.angle_rev_at(t0_s + margin_s);
-    let a1 = profile.angle_rev_at(t0_s + (signal.len() - 1) as f64 / fs - margin_s);
+    let (a0, a1) = resampled_span_rev(signal.len(), fs, t0_s, profile);
     let count = ((a1 - a0) * samples_per_rev).floor() as usize + 1;
     if count < 2 * HALF_TAPS {
         return Err(OrderTrackingError::TooFewTurns {
@@ -104,6 +101,17 @@ pub fn resample_to_angle(
         start_rev: a0,
         mean_shaft_hz: (a1 - a0) / (profile.time_at_angle(a1) - profile.time_at_angle(a0)),
     })
+}
+
+/// The shaft angles [rev] of the first and last step [`resample_to_angle`] gives a block
+/// of `len` samples at `fs` whose first sample is at `t0_s` of `profile`: only where the
+/// whole kernel lies inside the block, 16 samples off each end. The block then has
+/// floor((a1 - a0) x samples_per_rev) + 1 steps.
+pub fn resampled_span_rev(len: usize, fs: f64, t0_s: f64, profile: &SpeedProfile) -> (f64, f64) {
+    let margin_s = HALF_TAPS as f64 / fs;
+    let a0 = profile.angle_rev_at(t0_s + margin_s);
+    let a1 = profile.angle_rev_at(t0_s + len.saturating_sub(1) as f64 / fs - margin_s);
+    (a0, a1)
 }
 
 /// The band-limited value of `signal` at fractional index `x` (samples outside the
