@@ -268,3 +268,53 @@ fn spoiled_batches_do_not_change_the_verdict_on_a_looped_record() {
     assert!(c.iter().all(|f| f == whole), "clean: {c:?}");
     assert!(s.iter().all(|f| f == whole), "spoiled: {s:?}");
 }
+
+/// The drive-end channel (SKF-6205, no seeded fault) of the fan-end outer-race and ball
+/// records and the normal baseline: the healthy checks of `bearing evaluate`, played
+/// twice through the monitor, must say `none` on every hop (a false alarm accumulated
+/// over 20 s would show here). The DE channel of the fan-end inner-race series is left
+/// out: a real inner-race line of the drive-end bearing (docs/diagnosis-evaluation.md).
+#[test]
+#[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
+fn healthy_drive_end_channels_say_none_on_every_hop() {
+    let dir = common::data_dir();
+    let mut files: Vec<String> = std::fs::read_dir(dir.join("cwru-fe"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".mat") && !n.contains("_IR"))
+        .map(|n| format!("cwru-fe/{n}"))
+        .collect();
+    files.sort();
+    files.push("cwru/normal_0_97.mat".into());
+    assert!(files.len() >= 30, "{} files", files.len());
+    let tmp = common::TempDir::new("healthy-de");
+    let mut alarms = Vec::new();
+    for (i, file) in files.iter().enumerate() {
+        let case = Case {
+            file: file.clone(),
+            channel: Some("DE"),
+            bearing: "SKF-6205",
+        };
+        let reports = replay_case(&case, 2, &tmp.0.join(format!("h{i}")));
+        let faults: Vec<&FaultSeverity> = reports.iter().filter(|m| m.fault != "none").collect();
+        eprintln!(
+            "{file:<45} DE SKF-6205: {} of {} hops not none{}",
+            faults.len(),
+            reports.len(),
+            faults.first().map_or(String::new(), |m| format!(
+                " (first {} at {:.1} s)",
+                m.fault,
+                t_of(m)
+            ))
+        );
+        if !faults.is_empty() || reports.is_empty() {
+            alarms.push(format!(
+                "{file}: {} of {} hops",
+                faults.len(),
+                reports.len()
+            ));
+        }
+    }
+    assert!(alarms.is_empty(), "false alarms:\n{}", alarms.join("\n"));
+}
