@@ -153,9 +153,14 @@ fn check_config(c: &AnalysisConfig) -> Result<(), DiagnosisError> {
     if !(1..=12).contains(&c.harmonics) {
         return bad("harmonics must be in 1..=12");
     }
-    let slip_ok = (0.8..=1.0).contains(&c.slip_min) && (1.0..=1.2).contains(&c.slip_max);
+    let slip_ok = (0.8..=1.0).contains(&c.slip_min)
+        && (1.0..=1.2).contains(&c.slip_max)
+        && (0.0..=c.slip_min - 0.8).contains(&c.rolling_element_extra_slip);
     if !slip_ok {
-        return bad("slip range must satisfy 0.8 <= slip_min <= 1 <= slip_max <= 1.2");
+        return bad(
+            "slip range must satisfy 0.8 <= slip_min - rolling_element_extra_slip, \
+             0 <= rolling_element_extra_slip, slip_min <= 1 <= slip_max <= 1.2",
+        );
     }
     if !(c.false_alarm > 0.0 && c.false_alarm < 0.5) {
         return bad("false_alarm must be in (0, 0.5)");

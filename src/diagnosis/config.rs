@@ -85,6 +85,11 @@ pub struct AnalysisConfig {
     /// Common slip factor range searched per family (all lines scale together).
     pub slip_min: f64,
     pub slip_max: f64,
+    /// The ball and cage families are also searched this much below `slip_min`: the
+    /// rolling elements and the cage lag the kinematic speeds more than the races do
+    /// (slip makes BSF and FTF lower, never higher). 0: the common range.
+    #[serde(default)]
+    pub rolling_element_extra_slip: f64,
     /// False-alarm probability of a whole search (all families, slips and harmonics)
     /// on Gaussian noise, per processing path.
     pub false_alarm: f64,
@@ -122,6 +127,7 @@ impl Default for AnalysisConfig {
             harmonics: 4,
             slip_min: 0.97,
             slip_max: 1.03,
+            rolling_element_extra_slip: 0.0,
             false_alarm: 1e-3,
             line_halfwidth_bins: 1,
             floor_halfwidth_hz: 10.0,

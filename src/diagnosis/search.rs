@@ -83,6 +83,16 @@ pub fn slip_step(step_hz: f64, top_hz: f64) -> f64 {
     (0.5 * step_hz / top_hz.max(step_hz)).max(1e-6)
 }
 
+/// The slip factors searched for `family`: the common range, and for the ball and cage
+/// families down to `rolling_element_extra_slip` lower.
+pub fn slip_range(family: FaultFamily, config: &AnalysisConfig) -> (f64, f64) {
+    let extra = match family {
+        FaultFamily::Ball | FaultFamily::Cage => config.rolling_element_extra_slip.max(0.0),
+        FaultFamily::InnerRace | FaultFamily::OuterRace => 0.0,
+    };
+    (config.slip_min - extra, config.slip_max)
+}
+
 /// The thresholds for a search of `families` at `shaft_hz` on a spectrum with `step_hz`
 /// that averages `averages` independent spectra (1 for one block).
 pub fn thresholds(
@@ -93,12 +103,13 @@ pub fn thresholds(
     averages: f64,
     config: &AnalysisConfig,
 ) -> Thresholds {
-    let span = (config.slip_max - config.slip_min).max(0.0);
     let m = (2 * config.line_halfwidth_bins + 1) as f64;
     let mut cells = 0.0;
     let mut slip_steps = 0usize;
     let mut pair_cells = 0.0;
     for &family in families {
+        let (lo, hi) = slip_range(family, config);
+        let span = (hi - lo).max(0.0);
         let lines = family_lines(family, orders, config.harmonics);
         let top = lines.iter().map(|l| l.order).fold(0.0, f64::max) * shaft_hz;
         let steps = (span / slip_step(step_hz, top)).ceil() as usize + 1;
@@ -164,11 +175,12 @@ pub fn fit_family(
     let specs = family_lines(family, orders, config.harmonics);
     let top = specs.iter().map(|l| l.order).fold(0.0, f64::max) * shaft_hz;
     let step = slip_step(spectrum.step_hz, top);
-    let steps = ((config.slip_max - config.slip_min).max(0.0) / step).ceil() as usize;
+    let (lo, hi) = slip_range(family, config);
+    let steps = ((hi - lo).max(0.0) / step).ceil() as usize;
     // (thresholded score, soft score, -|slip-1|): lexicographic best.
     let mut best: Option<((f64, f64, f64), f64)> = None;
     for i in 0..=steps {
-        let slip = config.slip_min + step * i as f64;
+        let slip = lo + step * i as f64;
         let (mut hard, mut soft) = (0.0, 0.0);
         for spec in &specs {
             let half = halfwidth(spec, config);

@@ -37,6 +37,10 @@ use super::params::MonitorSettings;
 /// at 1 s windows (1 Hz bins) a wider search let one family's comb sit on another's
 /// lines (fan-end IR014: a BPFO comb at slip 0.970 on BPFI's shaft sidebands).
 const MONITOR_SLIP: f64 = 0.02;
+/// The ball and cage families are searched this much lower still (their slip is larger:
+/// on fan-end ball record 291 the 2 x BSF comb sits at slip 0.975, and at +-2 % an
+/// inner-race comb took its lines as BPFI - f_r sidebands).
+const ROLLING_ELEMENT_EXTRA_SLIP: f64 = 0.01;
 
 /// The analysis settings of every hop. The speed input is used as it is: a refinement per
 /// 1 s window would move the orders grid of the accumulated evidence from hop to hop
@@ -46,6 +50,7 @@ fn monitor_config() -> AnalysisConfig {
     AnalysisConfig {
         slip_min: 1.0 - MONITOR_SLIP,
         slip_max: 1.0 + MONITOR_SLIP,
+        rolling_element_extra_slip: ROLLING_ELEMENT_EXTRA_SLIP,
         speed_refine_range: 0.0,
         ..AnalysisConfig::default()
     }
