@@ -7,9 +7,12 @@
 //! - every FaultSeverity's `shaft_rpm` is the hop's estimate (the `speed_estimate`
 //!   output of that hop) and /diagnostics carries it (`shaft_rpm`, `speed_source:
 //!   estimate`); the estimate starts after 2 s of vibration (two hops fewer).
-//! - Measured (floors, not targets): the final verdict is the file speed's on 48 of 49
-//!   records (fan-end OR007@12 2 HP: inner_race with the file speed, itself wrong for an
-//!   outer-race record, none with the estimate); 4 of 784 hops more than 0.5 % off the
+//! - The estimate diagnoses as well as the file's speed: on no record does it lose the
+//!   seeded family the file speed names, or name a wrong family the file speed does not.
+//! - Measured (floors, not targets): the final verdict is the file speed's on 47 of 49
+//!   records (both better with the estimate: fan-end OR007@12 2 HP, inner_race with the
+//!   file speed, none with the estimate; B014 2 HP, none with the file speed, ball with
+//!   the estimate); 4 of 784 hops more than 0.5 % off the
 //!   file's speed (fan-end B007 1 HP: 3 hops at 1603-1918 r/min; OR014@6 0 HP: one at
 //!   1834), the median record's worst hop 0.14 %.
 //!
@@ -74,6 +77,7 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
     let (mut verdicts_differ, mut speed_failures, mut errors) =
         (Vec::new(), Vec::new(), Vec::new());
     let (mut off_hops, mut hops) = (0, 0);
+    let mut verdicts_worse = Vec::new();
     for (i, entry) in entries.iter().enumerate() {
         let (channel, bearing) = if entry.path.starts_with("cwru-fe/") {
             ("FE", "SKF-6203")
@@ -160,6 +164,21 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
                 "{}: file speed {with_file}, estimate {with_estimate}",
                 entry.path
             ));
+            // "as well as with the file's speed": the estimate never loses the seeded
+            // family the file speed found, nor names a wrong family the file speed did not
+            let truth = match entry.fault_type.split_whitespace().next() {
+                Some("normal") | None => "none",
+                Some(t) => t,
+            };
+            let wrong = |v: &str| v != "none" && v != truth;
+            if (with_file == truth && with_estimate != truth)
+                || (wrong(&with_estimate) && !wrong(&with_file))
+            {
+                verdicts_worse.push(format!(
+                    "{}: truth {truth}, file speed {with_file}, estimate {with_estimate}",
+                    entry.path
+                ));
+            }
         }
     }
     errors.sort_by(f64::total_cmp);
@@ -180,5 +199,6 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
         errors[errors.len() / 2] < 0.002,
         "median record's worst hop"
     );
-    assert!(verdicts_differ.len() <= 1, "{verdicts_differ:#?}");
+    assert!(verdicts_worse.is_empty(), "{verdicts_worse:#?}");
+    assert!(verdicts_differ.len() <= 2, "{verdicts_differ:#?}");
 }
