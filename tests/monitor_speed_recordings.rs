@@ -23,6 +23,7 @@ mod common;
 
 use bearing_monitor::cli::bag::write;
 use bearing_monitor::cli::replay::settings_of;
+use bearing_monitor::evaluation::truth_of;
 use bearing_monitor::ros::bag::Bag;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::{FaultSeverity, ShaftSpeed};
@@ -166,10 +167,7 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
             ));
             // "as well as with the file's speed": the estimate never loses the seeded
             // family the file speed found, nor names a wrong family the file speed did not
-            let truth = match entry.fault_type.split_whitespace().next() {
-                Some("normal") | None => "none",
-                Some(t) => t,
-            };
+            let truth = truth_of(&entry.fault_type).map_or("unknown", |f| f.name());
             let wrong = |v: &str| v != "none" && v != truth;
             if (with_file == truth && with_estimate != truth)
                 || (wrong(&with_estimate) && !wrong(&with_file))

@@ -9,6 +9,7 @@ use bearing_monitor::bearing::Catalog;
 use bearing_monitor::cli::bag::{write, WriteArgs};
 use bearing_monitor::cli::replay::{settings_of, VerdictSummary};
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Unit};
+use bearing_monitor::evaluation::truth_of;
 use bearing_monitor::io::read_recording;
 use bearing_monitor::ros::bag::Bag;
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
@@ -119,20 +120,6 @@ fn replay_case(case: &Case, repeat: usize, dir: &std::path::Path) -> Vec<FaultSe
     reports
 }
 
-/// The seeded fault of a recording, from its file name (CWRU and MFPT naming).
-fn truth_of(file: &str) -> &'static str {
-    let name = file.rsplit('/').next().unwrap_or(file);
-    if name.contains("_IR") || name.contains("InnerRace") {
-        "inner_race"
-    } else if name.contains("_OR") || name.contains("OuterRace") {
-        "outer_race"
-    } else if name.contains("_B0") {
-        "ball"
-    } else {
-        "none"
-    }
-}
-
 fn t_of(m: &FaultSeverity) -> f64 {
     m.header.stamp.to_seconds() - START_S
 }
@@ -162,7 +149,8 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
             second_pass.len(),
             summary.line()
         );
-        let truth = truth_of(&case.file);
+        let truth =
+            truth_of(&common::manifest_entry(&case.file).fault_type).map_or("unknown", fault_name);
         let wrong: Vec<&str> = reports
             .iter()
             .map(|m| m.fault.as_str())

@@ -120,7 +120,6 @@ mod tests {
     fn order_blocks_have_a_fast_fft_length_over_the_whole_span() {
         let fs = 25_600.0;
         let samples: Vec<f64> = (0..25_600).map(|i| (i as f64 * 0.37).sin()).collect();
-        let mut lengths = Vec::new();
         for (from, to) in [(30.0, 30.0), (29.9, 30.1), (10.0, 12.0), (28.0, 30.0)] {
             let profile = ramp(from, to);
             let block = resample_for_orders(&samples, fs, 0.0, &profile).unwrap();
@@ -134,9 +133,8 @@ mod tests {
                 "{from}-{to} Hz: {n} vs {least}"
             );
             assert_eq!(block.rate_hz.fract(), 0.0);
-            lengths.push(n);
+            assert!(n >= 25_600, "{from}-{to} Hz: {n} samples");
         }
-        assert!(lengths.iter().all(|&n| n >= 25_600));
         // 100 drifts from 0 to 10 % in a window: a handful of lengths (FFT plans), not 100
         let mut seen: Vec<usize> = (0..100)
             .map(|k| {

@@ -37,9 +37,10 @@ use super::params::MonitorSettings;
 /// at 1 s windows (1 Hz bins) a wider search let one family's comb sit on another's
 /// lines (fan-end IR014: a BPFO comb at slip 0.970 on BPFI's shaft sidebands).
 const MONITOR_SLIP: f64 = 0.02;
-/// The ball and cage families are searched this much lower still (their slip is larger:
-/// on fan-end ball record 291 the 2 x BSF comb sits at slip 0.975, and at +-2 % an
-/// inner-race comb took its lines as BPFI - f_r sidebands).
+/// The ball and cage families are searched this much lower still, down to the library's
+/// 0.97: rolling elements slip more than the races, and only downwards (on fan-end ball
+/// record 291 the 2 x BSF comb sits at slip 0.975; with it the monitor names ball on
+/// B014 1/2/3 HP, docs/diagnosis-evaluation.md).
 const ROLLING_ELEMENT_EXTRA_SLIP: f64 = 0.01;
 
 /// The analysis settings of every hop. The speed input is used as it is: a refinement per
