@@ -3,7 +3,7 @@
 //! speed; the diagnosis then runs at the estimate.
 
 use crate::diagnosis::AnalysisConfig;
-use crate::dsp::speed_estimate::{estimate_shaft_speed, SpeedEstimate, SpeedSearch};
+use crate::dsp::speed_estimate::{estimate_speed, SpeedEstimate, SpeedSearch};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
@@ -33,7 +33,7 @@ pub fn estimate(
     }
     let mut search = SpeedSearch::around(nominal_rpm / 60.0);
     search.mains_hz.clone_from(&config.mains_hz);
-    let estimate = estimate_shaft_speed(samples, fs, &search)
+    let estimate = estimate_speed(samples, fs, &search)
         .with_context(|| format!("estimating the shaft speed near {nominal_rpm} r/min"))?;
     Ok(CliSpeedEstimate {
         rpm: estimate.shaft_hz * 60.0,
@@ -47,11 +47,12 @@ pub fn estimate(
 /// One line for the text output.
 pub fn describe(e: &CliSpeedEstimate) -> String {
     let mut line = format!(
-        "speed estimated from the vibration: {:.1} r/min (searched {:.0}-{:.0} r/min, {} clear shaft harmonics)",
+        "speed estimated from the vibration: {:.1} r/min (searched {:.0}-{:.0} r/min, {} clear {})",
         e.rpm,
         e.nominal_rpm * (1.0 - e.range),
         e.nominal_rpm * (1.0 + e.range),
-        e.estimate.clear_harmonics
+        e.estimate.clear_harmonics,
+        e.estimate.ridge.as_str()
     );
     if let Some(f) = e.file_rpm {
         line.push_str(&format!(

@@ -10,6 +10,7 @@ use super::levels::{iso_boundaries_mm_s, iso_zone, OverallLevels};
 use super::DiagnosisError;
 use crate::bearing::{Bearing, FaultOrders};
 use crate::dsp;
+use crate::dsp::envelope::{broad_demodulation_band, lowest_band_edge};
 
 /// Fewest samples accepted (a shorter block cannot resolve a slip factor).
 const MIN_SAMPLES: usize = 2048;
@@ -200,19 +201,6 @@ fn overall_levels(
     })
 }
 
-/// Lowest edge of any computed demodulation band: three times the highest searched
-/// line, so that neither the envelope's own lines nor the shaft-harmonic region below
-/// them are in the band (an envelope of the lines themselves is no demodulated
-/// resonance), at most a quarter of fs.
-fn lowest_band_edge(fs: f64, top_hz: f64) -> f64 {
-    (3.0 * top_hz).min(0.25 * fs)
-}
-
-/// The broad demodulation band of M1/M2: from [`lowest_band_edge`] to 0.98 x Nyquist.
-fn broad_band(fs: f64, top_hz: f64) -> (f64, f64) {
-    (lowest_band_edge(fs, top_hz), 0.49 * fs)
-}
-
 fn path(
     (name, kind): (&str, PathSignal),
     signal: &[f64],
@@ -233,7 +221,7 @@ fn run_paths(
     top_hz: f64,
     config: &AnalysisConfig,
 ) -> Result<(Vec<PathSpectrum>, Option<dsp::Kurtogram>), DiagnosisError> {
-    let broad = broad_band(fs, top_hz);
+    let broad = broad_demodulation_band(fs, top_hz);
     let whitened = if config.prewhiten {
         Some(dsp::cepstral_prewhiten(accel)?)
     } else {
@@ -282,7 +270,7 @@ fn kurtogram_band(
     let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), lowest_band_edge(fs, top_hz))
     {
         Some(cell) => k.band_of(&cell)?,
-        None => broad_band(fs, top_hz),
+        None => broad_demodulation_band(fs, top_hz),
     };
     Ok((band, k))
 }

@@ -136,6 +136,19 @@ pub fn spectrum_of_envelope(envelope: &[f64], fs: f64, max_hz: f64) -> Result<Sp
     )
 }
 
+/// Lowest edge of any computed demodulation band: three times the highest searched
+/// line, so that neither the envelope's own lines nor the shaft-harmonic region below
+/// them are in the band (an envelope of the lines themselves is no demodulated
+/// resonance), at most a quarter of fs.
+pub fn lowest_band_edge(fs: f64, top_hz: f64) -> f64 {
+    (3.0 * top_hz).min(0.25 * fs)
+}
+
+/// The broad demodulation band: from [`lowest_band_edge`] to 0.98 x Nyquist.
+pub fn broad_demodulation_band(fs: f64, top_hz: f64) -> (f64, f64) {
+    (lowest_band_edge(fs, top_hz), 0.49 * fs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,10 +4,9 @@
 //! turn, from that angle).
 
 use bearing_monitor::bearing::Catalog;
-use bearing_monitor::model::Simulation;
 use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
-use bearing_monitor::ros::sim_node::shaft::SimulatedShaft;
+use bearing_monitor::ros::sim_node::shaft::simulate_along;
 
 /// Sample rate [Hz].
 pub const FS: f64 = 25_600.0;
@@ -22,21 +21,27 @@ pub fn run_up_rpm(t: f64) -> f64 {
 /// The run-up in batches of `batch` samples: each batch's samples [m/s^2] and the
 /// tachometer pulse times [s] that fell in it.
 pub fn simulate_run_up(batch: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
+    simulate_run_up_with_defect(batch, 20.0)
+}
+
+/// The same run-up with a defect of `defect_um` (0: a healthy bearing).
+pub fn simulate_run_up_with_defect(batch: usize, defect_um: f64) -> Vec<(Vec<f64>, Vec<f64>)> {
     let settings = SimSettings {
         rpm: 600.0,
         load_n: 200.0,
-        defect_um: 20.0,
+        defect_um,
         noise_rms_m_s2: 0.5,
         sample_rate: FS,
         ..SimSettings::default()
     };
     let bearing = Catalog::builtin().get(&settings.bearing).unwrap();
-    let mut sim = Simulation::new(bearing, &model_config(&settings)).unwrap();
-    let mut shaft = SimulatedShaft::new(1);
-    (0..(RAMP_S * FS) as usize / batch)
-        .map(|_| {
-            let (signals, pulses) = shaft.advance(&mut sim, batch, run_up_rpm).unwrap();
-            (signals.measured().to_vec(), pulses)
-        })
-        .collect()
+    let batches = (RAMP_S * FS) as usize / batch;
+    simulate_along(
+        bearing,
+        &model_config(&settings),
+        1,
+        (batch, batches),
+        run_up_rpm,
+    )
+    .unwrap()
 }

@@ -1,4 +1,5 @@
-//! The speed a channel's vibration shows, hop by hop ([`estimate_shaft_speed`]): read on
+//! The speed a channel's vibration shows, hop by hop ([`estimate_speed`]: the raw
+//! spectrum's shaft harmonics, else the squared envelope's): read on
 //! the last [`SPAN_S`] of the channel's samples (its consecutive windows joined; a 1 s
 //! window alone resolves 1 Hz and now and then names a harmonic for its neighbour, 10 %
 //! off), searched around `nominal_rpm` +- `speed_search_fraction` on every hop (a search
@@ -6,7 +7,7 @@
 //! a 1 s first window locked 10 % low). No estimate before [`SPAN_S`] have arrived: on
 //! 1 s the estimate was 10 % off on the first hop of 5 of 49 CWRU records.
 
-use crate::dsp::speed_estimate::{estimate_shaft_speed, SpeedEstimateError, SpeedSearch};
+use crate::dsp::speed_estimate::{estimate_speed, SpeedEstimateError, SpeedSearch};
 
 /// Seconds of vibration an estimate reads (at least the window).
 pub const SPAN_S: f64 = 2.0;
@@ -46,7 +47,7 @@ impl SpeedEstimator {
         if self.history.len() < self.span(block.len(), fs) {
             return Ok(None);
         }
-        estimate_shaft_speed(&self.history, fs, &self.nominal).map(|e| Some(e.shaft_hz))
+        estimate_speed(&self.history, fs, &self.nominal).map(|e| Some(e.shaft_hz))
     }
 
     /// Samples an estimate reads: [`SPAN_S`], or the block when longer.

@@ -4,7 +4,8 @@
 //! profile's speed to O(chunk^2); and the tachometer pulses that angle produces.
 //! No ROS here: the node publishes what this returns.
 
-use crate::model::{ModelError, Signals, Simulation};
+use crate::bearing::Bearing;
+use crate::model::{ModelConfig, ModelError, Signals, Simulation};
 
 /// Longest stretch simulated at one speed [s] (5 ms: at a 2 rev/s^2 run-up the angle is
 /// then off the exact integral by ~1e-5 rev).
@@ -83,6 +84,29 @@ impl SimulatedShaft {
             k += 1.0;
         }
     }
+}
+
+/// One published batch: the measured samples [m/s^2] and the tachometer pulse times [s].
+pub type Batch = (Vec<f64>, Vec<f64>);
+
+/// The model of `bearing` under `config` along the speed `rpm_at(t)` [r/min], in
+/// `batches` batches of `n` samples: each batch's measured samples and the tachometer
+/// pulse times [s] that fell in it (`pulses_per_rev` per turn), as the node publishes them.
+pub fn simulate_along(
+    bearing: &Bearing,
+    config: &ModelConfig,
+    pulses_per_rev: u32,
+    (n, batches): (usize, usize),
+    rpm_at: impl Fn(f64) -> f64,
+) -> Result<Vec<Batch>, ModelError> {
+    let mut sim = Simulation::new(bearing, config)?;
+    let mut shaft = SimulatedShaft::new(pulses_per_rev);
+    (0..batches)
+        .map(|_| {
+            let (signals, pulses) = shaft.advance(&mut sim, n, &rpm_at)?;
+            Ok((signals.measured().to_vec(), pulses))
+        })
+        .collect()
 }
 
 #[cfg(test)]

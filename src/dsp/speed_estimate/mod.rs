@@ -16,12 +16,22 @@
 //! the speeds f_k = line / k of its clear harmonics are combined by a weighted median
 //! (weights k^2 ln z_k: a higher harmonic reads the speed k times finer).
 //!
-//! The same search on consecutive windows with the centre following the last estimates
+//! Where the raw spectrum has no clear shaft harmonics, the same search on the squared
+//! envelope's spectrum reads them there ([`estimate_speed`], [`Ridge`]). The same search
+//! on consecutive windows with the centre following the last estimates
 //! ([`SpeedTracker`]) tracks a run-up beyond the nameplate range.
 
 use super::{amplitude_spectrum, check_signal, interpolated_peak, DspError, Spectrum, Window};
 use serde::Serialize;
 use thiserror::Error;
+
+mod ridges;
+#[cfg(test)]
+mod tests;
+mod tracker;
+
+pub use ridges::{estimate_in_envelope, estimate_speed, Ridge};
+pub use tracker::SpeedTracker;
 
 /// Fewest usable (non-mains) harmonics for an estimate.
 const MIN_HARMONICS: usize = 2;
@@ -29,6 +39,12 @@ const MIN_HARMONICS: usize = 2;
 const CLEAR_Z: f64 = 8.0;
 /// Half-width of the floor window around a bin, in bins (at least).
 const FLOOR_HALF_BINS: usize = 25;
+/// A ridge needs its strongest usable harmonic at least this far above the floor: in
+/// noise the power / floor-mean ratio z^2 of a bin is Exp(1), so P(z >= 3.5) = e^-12.25
+/// = 5e-6 per bin, under 0.5 % over the at most ~1000 bins a search reads (without it, a
+/// healthy simulated run-up "tracked" noise to 80 % off; the weakest true envelope ridge
+/// of the faulty run-up is at z 3.6).
+const RIDGE_Z: f64 = 3.5;
 /// A local maximum counts as a line above this ratio to its floor.
 const LINE_Z: f64 = 2.0;
 /// A harmonic k f matches a line within this many bins of it...
@@ -85,6 +101,8 @@ pub struct SpeedEstimate {
     pub clear_harmonics: usize,
     /// Every harmonic at the estimate.
     pub harmonics: Vec<HarmonicReading>,
+    /// The spectrum the harmonics were read on.
+    pub ridge: Ridge,
 }
 
 /// Why no speed could be estimated.
@@ -98,7 +116,8 @@ pub enum SpeedEstimateError {
     Dsp(#[from] DspError),
 }
 
-/// The shaft speed of `signal` (rate `fs`) within the search range: see the module doc.
+/// The shaft speed of `signal` (rate `fs`) within the search range from the raw
+/// spectrum's shaft harmonics: see the module doc.
 pub fn estimate_shaft_speed(
     signal: &[f64],
     fs: f64,
@@ -215,7 +234,13 @@ pub fn estimate_from_spectrum(
         .filter_map(|f| score_of(f).map(|s| (f, s)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .ok_or(SpeedEstimateError::NoRidge { low_hz, high_hz })?;
-    if best_score <= 0.0 {
+    let strongest = (1..=harmonics)
+        .map(|k| k as f64 * best_f)
+        .filter(|&hz| !on_mains(hz))
+        .filter_map(line_at)
+        .map(|l| l.1)
+        .fold(0.0, f64::max);
+    if best_score <= 0.0 || strongest < RIDGE_Z {
         return Err(SpeedEstimateError::NoRidge { low_hz, high_hz });
     }
     // refinement: the matched lines of the clear harmonics, weighted median of line / k
@@ -241,6 +266,7 @@ pub fn estimate_from_spectrum(
         score: best_score,
         clear_harmonics: votes.len(),
         harmonics: readings,
+        ridge: Ridge::ShaftHarmonics,
     })
 }
 
@@ -281,120 +307,4 @@ fn weighted_median(votes: &mut [(f64, f64)]) -> Option<f64> {
         acc += w;
         (acc >= 0.5 * total).then_some(x)
     })
-}
-
-/// Speed estimates on consecutive windows: the first searched around the nameplate
-/// speed, each next one around the linear prediction from the last two, with the same
-/// relative range (so a run-up is followed beyond the nameplate range).
-#[derive(Debug, Clone)]
-pub struct SpeedTracker {
-    search: SpeedSearch,
-    last: Vec<(f64, f64)>,
-}
-
-impl SpeedTracker {
-    pub fn new(search: SpeedSearch) -> SpeedTracker {
-        SpeedTracker {
-            search,
-            last: Vec::new(),
-        }
-    }
-
-    /// The estimate of the window centred at `t_s`; a window without a ridge leaves the
-    /// track where it was.
-    pub fn update(
-        &mut self,
-        signal: &[f64],
-        fs: f64,
-        t_s: f64,
-    ) -> Result<SpeedEstimate, SpeedEstimateError> {
-        let mut search = self.search.clone();
-        search.nominal_hz = match self.last.as_slice() {
-            [] => self.search.nominal_hz,
-            [(_, f)] => *f,
-            [.., (t0, f0), (t1, f1)] if t1 > t0 => {
-                (f1 + (f1 - f0) / (t1 - t0) * (t_s - t1)).max(0.5 * f1)
-            }
-            [.., (_, f)] => *f,
-        };
-        let e = estimate_shaft_speed(signal, fs, &search)?;
-        self.last.push((t_s, e.shaft_hz));
-        if self.last.len() > 2 {
-            self.last.remove(0);
-        }
-        Ok(e)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dsp::synthetic::{sum, tone, white_noise};
-
-    /// Shaft harmonics 1..=6 of `shaft_hz` (decreasing), a strong mains comb, noise.
-    fn motor(shaft_hz: f64, fs: f64, n: usize, mains: f64) -> Vec<f64> {
-        let mut parts: Vec<Vec<f64>> = (1..=6)
-            .map(|k| tone(n, fs, k as f64 * shaft_hz, 0.2 / k as f64, 0.3 * k as f64))
-            .collect();
-        for m in 1..=4 {
-            parts.push(tone(n, fs, m as f64 * mains, 3.0, 0.1));
-        }
-        parts.push(white_noise(n, 0.3, 11));
-        let refs: Vec<&[f64]> = parts.iter().map(|p| p.as_slice()).collect();
-        sum(&refs)
-    }
-
-    #[test]
-    fn the_shaft_speed_is_found_beside_a_strong_mains_comb() {
-        let (fs, n) = (12_000.0, 120_000);
-        for shaft in [29.93, 28.9, 30.6] {
-            let x = motor(shaft, fs, n, 60.0);
-            let e = estimate_shaft_speed(&x, fs, &SpeedSearch::around(30.0)).unwrap();
-            let err = (e.shaft_hz - shaft).abs() / shaft;
-            assert!(err < 1e-4, "{shaft}: {} ({err})", e.shaft_hz);
-            assert_eq!(
-                e.harmonics[1].mains,
-                shaft == 29.93,
-                "2 f_r near 60 Hz is excluded"
-            );
-        }
-    }
-
-    #[test]
-    fn noise_alone_has_no_ridge_or_a_weak_one() {
-        let x = white_noise(24_000, 1.0, 5);
-        match estimate_shaft_speed(&x, 12_000.0, &SpeedSearch::around(30.0)) {
-            Err(SpeedEstimateError::NoRidge { .. }) => {}
-            Ok(e) => assert!(e.clear_harmonics <= 1, "{e:?}"),
-            Err(e) => panic!("{e}"),
-        }
-    }
-
-    #[test]
-    fn bad_searches_are_errors() {
-        let x = white_noise(4096, 1.0, 5);
-        let mut s = SpeedSearch::around(30.0);
-        s.range = 0.0;
-        assert!(estimate_shaft_speed(&x, 12_000.0, &s).is_err());
-        assert!(estimate_shaft_speed(&x, 12_000.0, &SpeedSearch::around(f64::NAN)).is_err());
-        assert!(estimate_shaft_speed(&x, 50.0, &SpeedSearch::around(30.0)).is_err());
-    }
-
-    #[test]
-    fn a_tracker_follows_a_stepwise_run_up() {
-        let (fs, n) = (12_000.0, 12_000);
-        let mut tracker = SpeedTracker::new(SpeedSearch::around(10.0));
-        for (i, shaft) in [10.0, 11.0, 12.2, 13.4, 14.9, 16.3, 18.0]
-            .iter()
-            .enumerate()
-        {
-            let x = motor(*shaft, fs, n, 50.0);
-            let e = tracker.update(&x, fs, i as f64).unwrap();
-            assert!(
-                (e.shaft_hz - shaft).abs() < 0.01 * shaft,
-                "{shaft}: {}",
-                e.shaft_hz
-            );
-        }
-    }
 }
