@@ -1,6 +1,7 @@
 //! Resampling a block from constant time steps to constant shaft-angle steps
 //! (computed order tracking) by band-limited interpolation: a Kaiser-windowed sinc,
-//! tabulated once per thread and read with linear interpolation between table points.
+//! tabulated once per thread as a polyphase table and read with linear interpolation
+//! between its phases.
 //!
 //! The output rate in time, `samples_per_rev x speed`, should stay at or above the input
 //! rate everywhere (see [`samples_per_rev_for`]): the kernel's cut-off is set by the
@@ -114,47 +115,73 @@ pub fn resampled_span_rev(len: usize, fs: f64, t0_s: f64, profile: &SpeedProfile
     (a0, a1)
 }
 
+/// Taps of the kernel: input samples base - HALF_TAPS + 1 ..= base + HALF_TAPS.
+const TAPS: usize = 2 * HALF_TAPS;
+
 /// The band-limited value of `signal` at fractional index `x` (samples outside the
-/// block count as 0).
-fn interpolate(signal: &[f64], x: f64, kernel: &[f64]) -> f64 {
+/// block count as 0). The kernel is polyphase: row p holds the 32 tap weights at the
+/// fraction p / TABLE_STEPS, and the weights at `x`'s fraction are interpolated linearly
+/// between two rows (the same as interpolating the kernel between table points at each
+/// tap's distance), so the taps are two contiguous rows and one contiguous run of input.
+fn interpolate(signal: &[f64], x: f64, table: &[f64]) -> f64 {
     let base = x.floor();
-    let frac = x - base;
-    let base = base as i64;
-    let lo = (base - HALF_TAPS as i64 + 1).max(0);
-    let hi = (base + HALF_TAPS as i64).min(signal.len() as i64 - 1);
-    let mut acc = 0.0;
-    for j in lo..=hi {
-        // distance of sample j from x, in samples: (j - base) - frac, |d| < HALF_TAPS
-        let d = ((j - base) as f64 - frac).abs() * TABLE_STEPS as f64;
-        let k = d as usize;
-        let u = d - k as f64;
-        if k + 1 < kernel.len() {
-            acc += signal[j as usize] * (kernel[k] + u * (kernel[k + 1] - kernel[k]));
+    let phase = (x - base) * TABLE_STEPS as f64;
+    let p = (phase as usize).min(TABLE_STEPS - 1);
+    let u = phase - p as f64;
+    let (r0, r1) = (
+        &table[p * TAPS..(p + 1) * TAPS],
+        &table[(p + 1) * TAPS..(p + 2) * TAPS],
+    );
+    let first = base as i64 - HALF_TAPS as i64 + 1;
+    if first >= 0 && first as usize + TAPS <= signal.len() {
+        let s = &signal[first as usize..first as usize + TAPS];
+        // four independent sums (a single running sum is one add's latency per tap)
+        let mut acc = [0.0; 4];
+        for ((x, a), b) in s
+            .chunks_exact(4)
+            .zip(r0.chunks_exact(4))
+            .zip(r1.chunks_exact(4))
+        {
+            for l in 0..4 {
+                acc[l] += x[l] * (a[l] + u * (b[l] - a[l]));
+            }
         }
+        return (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
-    acc
+    (0..TAPS)
+        .filter_map(|m| {
+            let j = usize::try_from(first + m as i64).ok()?;
+            let x = signal.get(j)?;
+            Some(x * (r0[m] + u * (r1[m] - r0[m])))
+        })
+        .sum()
 }
 
-/// The kernel at distances 0, 1/TABLE_STEPS, ... HALF_TAPS samples (one side; it is even).
+/// The polyphase kernel: rows p = 0..=TABLE_STEPS (fraction p / TABLE_STEPS of a sample
+/// past `base`), each the TAPS weights of samples base - HALF_TAPS + 1 ..= base + HALF_TAPS,
+/// weight = Kaiser-windowed sinc at that sample's distance from the fractional position.
 fn kernel_table() -> Rc<Vec<f64>> {
     KERNEL.with(|cell| {
         cell.borrow_mut()
             .get_or_insert_with(|| {
-                let n = HALF_TAPS * TABLE_STEPS;
                 let i0_beta = bessel_i0(KAISER_BETA);
+                let weight = |d: f64| {
+                    let r = d / HALF_TAPS as f64;
+                    if r >= 1.0 {
+                        return 0.0;
+                    }
+                    let window = bessel_i0(KAISER_BETA * (1.0 - r * r).sqrt()) / i0_beta;
+                    let x = PI * CUTOFF * d;
+                    let sinc = if d == 0.0 { 1.0 } else { x.sin() / x };
+                    CUTOFF * sinc * window
+                };
                 Rc::new(
-                    (0..=n + 1)
-                        .map(|k| {
-                            let d = k as f64 / TABLE_STEPS as f64;
-                            let r = d / HALF_TAPS as f64;
-                            if r >= 1.0 {
-                                return 0.0;
-                            }
-                            let window = bessel_i0(KAISER_BETA * (1.0 - r * r).sqrt()) / i0_beta;
-                            let x = PI * CUTOFF * d;
-                            let sinc = if d == 0.0 { 1.0 } else { x.sin() / x };
-                            CUTOFF * sinc * window
+                    (0..=TABLE_STEPS)
+                        .flat_map(|p| {
+                            let frac = p as f64 / TABLE_STEPS as f64;
+                            (0..TAPS).map(move |m| (m as f64 - (HALF_TAPS - 1) as f64 - frac).abs())
                         })
+                        .map(weight)
                         .collect(),
                 )
             })
