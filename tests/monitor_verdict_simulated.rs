@@ -1,6 +1,7 @@
 //! The monitor's verdict over time on the simulator's stream, with default parameters:
 //! the demo (inner race after the first 10 s on every hop), a healthy bearing (none on
-//! every hop) and a speed step (analysed in orders, or restarting the evidence).
+//! every hop), the demo with the speed estimated from the vibration, and a speed step
+//! (analysed in orders, or restarting the evidence).
 //! (The recordings: tests/monitor_verdict.rs.)
 
 use bearing_monitor::bearing::Catalog;
@@ -30,6 +31,8 @@ struct Hop {
     fault: String,
     evidence_fault: String,
     averages: f64,
+    /// The speed the report carries [r/min].
+    rpm: f64,
 }
 
 fn value<'a>(status: &'a DiagnosticStatus, key: &str) -> &'a str {
@@ -95,6 +98,7 @@ fn run_sim_with(
                 averages: value(&d.status[0], "evidence_averages")
                     .parse()
                     .unwrap_or(0.0),
+                rpm: out.severity.shaft_rpm,
             });
         }
     }
@@ -133,6 +137,42 @@ fn demo_inner_race_after_ten_seconds_and_healthy_none_on_every_hop() {
     assert!(
         message.contains("no bearing fault found") && message.contains("ISO zone"),
         "{message}"
+    );
+}
+
+#[test]
+fn the_demo_with_the_speed_estimated_from_the_vibration_names_inner_race() {
+    // the simulated housing has no shaft line in its raw spectrum: the estimate reads the
+    // squared envelope's f_r harmonics (dsp::speed_estimate::Ridge::EnvelopeHarmonics)
+    let demo = SimSettings {
+        defect_um: 5.0,
+        ..SimSettings::default()
+    };
+    let mut monitor = MonitorSettings::default();
+    monitor.speed_input = "estimate".into();
+    monitor.nominal_rpm = 1800.0;
+    let (hops, status) = run_sim_with(&demo, 25.0, monitor);
+    let late: Vec<&Hop> = hops.iter().filter(|h| h.t > 10.0).collect();
+    assert!(late.len() >= 29, "{hops:?}");
+    assert!(late.iter().all(|h| h.fault == "inner_race"), "{hops:?}");
+    let worst = hops
+        .iter()
+        .map(|h| (h.rpm / demo.rpm - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "speed estimated on {} hops, worst {:.3} % off",
+        hops.len(),
+        100.0 * worst
+    );
+    assert!(
+        worst < 0.005,
+        "worst hop {:.2} % off: {hops:?}",
+        100.0 * worst
+    );
+    assert!(
+        status.message.contains("inner_race") || status.message.contains("inner race"),
+        "{}",
+        status.message
     );
 }
 
