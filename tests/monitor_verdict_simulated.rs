@@ -148,9 +148,11 @@ fn the_demo_with_the_speed_estimated_from_the_vibration_names_inner_race() {
         defect_um: 5.0,
         ..SimSettings::default()
     };
-    let mut monitor = MonitorSettings::default();
-    monitor.speed_input = "estimate".into();
-    monitor.nominal_rpm = 1800.0;
+    let monitor = MonitorSettings {
+        speed_input: "estimate".into(),
+        nominal_rpm: 1800.0,
+        ..MonitorSettings::default()
+    };
     let (hops, status) = run_sim_with(&demo, 25.0, monitor);
     let late: Vec<&Hop> = hops.iter().filter(|h| h.t > 10.0).collect();
     assert!(late.len() >= 29, "{hops:?}");
