@@ -33,10 +33,14 @@
     speed_unit: "rpm"               # unit of a Float64 speed: rpm | rad/s | Hz
     speed_joint: ""                 # JointState joint whose velocity is the shaft speed; "" = the first with a velocity
     nominal_rpm: 0.0                # nameplate speed [r/min]: > 0 estimates the speed from the vibration on every hop
-                                    # (shaft harmonics of the last 2 s, mains lines excluded; none before 2 s have
-                                    # arrived), published on `speed_estimate` (ShaftSpeed)
+                                    # (shaft harmonics of the last 2 s, mains lines excluded, or of the squared
+                                    # envelope where the raw spectrum has no clear one; none before 2 s have
+                                    # arrived; once three estimates agree on a ramp, also searched around the
+                                    # ramp's prediction and read on the newest window, and the window's speed
+                                    # profile follows that slope), published on `speed_estimate` (ShaftSpeed)
                                     # and in /diagnostics next to the measured speed; 0 = no estimate; 0..1e5
-    speed_search_fraction: 0.15     # estimate searched within nominal_rpm x (1 +- this) on every hop; 0 < x < 0.5
+    speed_search_fraction: 0.15     # estimate searched within nominal_rpm x (1 +- this) on every hop (and around a
+                                    # ramp's prediction x (1 +- this)); 0 < x < 0.5
     order_tracking: "auto"          # auto | always | off: analyse a window resampled to constant shaft angle (in orders)
                                     # when its speed varies by more than order_tracking_speed_change (auto) or always;
                                     # the evidence of such hops is not restarted by speed changes

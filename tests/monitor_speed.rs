@@ -12,6 +12,12 @@
 //! - Tachometer pulses (`speed_input: tacho`): every hop's speed within 0.1 % of the
 //!   window's true mean, and the same verdicts as with ShaftSpeed (the hop the alarm
 //!   latches on may come one hop apart).
+//! - No speed input at all (`speed_input: estimate`, `nominal_rpm` 750 r/min, the speed
+//!   over the first 2 s that the first estimate reads): the estimate follows the ramp beyond its +-15 % (the track's
+//!   prediction), every estimated hop's speed from the fourth on (once three estimates
+//!   agree on a slope) within 1 % of the window's true mean, the
+//!   windows analysed in orders along the estimates' track, and inner race by the end of
+//!   the ramp, never another fault.
 
 mod common;
 
@@ -79,6 +85,7 @@ fn value(status: &DiagnosticStatus, key: &str) -> String {
 /// batch start, sent before it, as bearing_sim does) or the batch's tachometer pulses.
 fn monitor(settings: MonitorSettings) -> Vec<Hop> {
     let tacho = settings.speed_input == "tacho";
+    let estimate = settings.speed_input == "estimate";
     let mut core = MonitorCore::new(settings, ExpectationCache::blocking()).unwrap();
     let mut hops = Vec::new();
     for b in run_up() {
@@ -90,7 +97,7 @@ fn monitor(settings: MonitorSettings) -> Vec<Hop> {
                 pulse_times_s: b.pulses.iter().map(|p| p - b.t0).collect(),
             };
             core.on_tacho(&m, now);
-        } else {
+        } else if !estimate {
             let m = ShaftSpeed {
                 header: Header::new(stamp(b.t0), "shaft"),
                 rpm: run_up_rpm(b.t0),
@@ -235,5 +242,50 @@ fn tachometer_pulses_give_the_speed_to_a_tenth_of_a_percent_and_the_same_verdict
     assert_eq!(
         value(&from_tacho.last().unwrap().status, "speed_source"),
         "tacho"
+    );
+}
+
+#[test]
+fn without_a_speed_input_the_estimate_follows_the_run_up_to_one_percent() {
+    let hops = monitor(settings(|s| {
+        s.speed_input = "estimate".into();
+        // +-15 % of 750 r/min covers the ramp's first 2 s, which the first estimate reads
+        s.nominal_rpm = 750.0;
+    }));
+    print("estimate", &hops);
+    // the first estimate waits for 2 s of vibration: 2 hops fewer
+    assert!(hops.len() >= 16, "{} hops", hops.len());
+    // the first three hops have no track yet (estimates of a 2 s span, held): the track
+    // needs three estimates that agree on a slope, and from the fourth hop on every hop
+    // follows the ramp
+    let worst = hops
+        .iter()
+        .skip(3)
+        .map(|h| (h.rpm / true_mean_rpm(h.t) - 1.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "estimate: worst hop speed error {:.3} % over hops 4..={}",
+        100.0 * worst,
+        hops.len()
+    );
+    assert!(worst < 0.01, "worst hop {:.2} % off", 100.0 * worst);
+    let in_orders = hops
+        .iter()
+        .filter(|h| value(&h.status, "order_tracked") == "true")
+        .count();
+    assert!(
+        in_orders * 2 >= hops.len(),
+        "{in_orders} of {} hops in orders",
+        hops.len()
+    );
+    assert!(
+        hops.iter()
+            .all(|h| matches!(h.fault.as_str(), "inner_race" | "none")),
+        "another fault named"
+    );
+    assert_eq!(
+        hops.last().unwrap().fault,
+        "inner_race",
+        "by the ramp's end"
     );
 }

@@ -6,7 +6,8 @@
 //!   vibration ([`SpeedEstimator`]: shaft harmonics near the nameplate speed, +-
 //!   `speed_search_fraction`, then around the last estimate); it is published on
 //!   `speed_estimate` and shown in /diagnostics next to the measured speed. With
-//!   `speed_input: estimate` it is the hop's speed (constant over the window).
+//!   `speed_input: estimate` the track of the estimates (linear through the last two,
+//!   [`SpeedEstimator::profile`]) is the window's speed profile.
 //! - Order tracking: when the speed varies within the window by more than
 //!   `order_tracking_speed_change` ((max - min) / mean; `order_tracking: auto`), or always
 //!   (`always`), the block is resampled to constant shaft angle
@@ -45,6 +46,16 @@ pub enum HopSkipped {
     Stopped,
     /// `estimate`: the estimate waits for its first span of vibration.
     Waiting,
+}
+
+/// The hop's speed over [t0_s, t1_s] of `profile`: its mean (a constant speed exactly
+/// as given: the mean, through the angle, rounds).
+fn window_mean_hz(profile: &SpeedProfile, t0_s: f64, t1_s: f64) -> f64 {
+    if profile.variation(t0_s, t1_s) == 0.0 {
+        profile.shaft_hz_at(t0_s)
+    } else {
+        profile.mean_hz(t0_s, t1_s)
+    }
 }
 
 /// A channel's speed state: the estimate's tracker and what the last hop used.
@@ -104,7 +115,11 @@ impl ChannelSpeed {
         if let Some(tracker) = self.tracker.as_mut() {
             match tracker.update(&block, fs, end_s) {
                 Ok(Some(hz)) => {
-                    self.estimate_rpm = Some(hz * 60.0);
+                    // the estimate for this window: the track's mean over it
+                    let mean = tracker
+                        .profile(t0_s, end_s)
+                        .map_or(hz, |p| window_mean_hz(&p, t0_s, end_s));
+                    self.estimate_rpm = Some(mean * 60.0);
                     self.estimate_error = None;
                 }
                 Ok(None) => {
@@ -123,8 +138,9 @@ impl ChannelSpeed {
             }
         }
         let profile = if self.input == SpeedInput::Estimate {
-            let hz = self.estimate_rpm.map(|r| r / 60.0);
-            hz.and_then(|hz| SpeedProfile::constant(hz).ok())
+            // the track of the estimates (linear through the last two) over the window
+            self.estimate_rpm
+                .and_then(|_| self.tracker.as_ref()?.profile(t0_s, end_s))
                 .ok_or(HopSkipped::Problem(InputProblem::SpeedMissing))?
         } else {
             let track = track.ok_or(HopSkipped::Problem(InputProblem::SpeedMissing))?;
@@ -134,12 +150,7 @@ impl ChannelSpeed {
             })?
         };
         self.variation = profile.variation(t0_s, end_s);
-        // a constant speed exactly as measured (the mean, through the angle, rounds)
-        let shaft_hz = if self.variation == 0.0 {
-            profile.shaft_hz_at(t0_s)
-        } else {
-            profile.mean_hz(t0_s, end_s)
-        };
+        let shaft_hz = window_mean_hz(&profile, t0_s, end_s);
         if self.input != SpeedInput::Estimate {
             self.measured_rpm = Some(shaft_hz * 60.0);
         }

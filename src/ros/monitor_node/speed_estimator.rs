@@ -1,16 +1,26 @@
 //! The speed a channel's vibration shows, hop by hop ([`estimate_speed`]: the raw
-//! spectrum's shaft harmonics, else the squared envelope's): read on
-//! the last [`SPAN_S`] of the channel's samples (its consecutive windows joined; a 1 s
-//! window alone resolves 1 Hz and now and then names a harmonic for its neighbour, 10 %
-//! off), searched around `nominal_rpm` +- `speed_search_fraction` on every hop (a search
-//! narrowed around the last estimate kept the first hop's error: on 4 of 49 CWRU records
-//! a 1 s first window locked 10 % low). No estimate before [`SPAN_S`] have arrived: on
-//! 1 s the estimate was 10 % off on the first hop of 5 of 49 CWRU records.
+//! spectrum's shaft harmonics, else the squared envelope's): read on the last
+//! [`SPAN_S`] of the channel's samples (its consecutive windows joined; a 1 s window
+//! alone resolves 1 Hz and now and then names a harmonic for its neighbour, 10 % off),
+//! searched around `nominal_rpm` +- `speed_search_fraction` on every hop (a search
+//! narrowed around the last estimate alone kept the first hop's error: on 4 of 49 CWRU
+//! records a 1 s first window locked 10 % low) and, once two estimates make a track,
+//! also around the track's prediction with the same relative range (a run-up or a
+//! coast-down beyond the nameplate range): the better-supported of the two is kept.
+//! While the track moves by more than [`SPAN_CHANGE`] over [`SPAN_S`], only the newest
+//! window is read (2 s of a run-up smear the lines over twice the change). No estimate
+//! before [`SPAN_S`] have arrived: on 1 s the estimate was 10 % off on the first hop of
+//! 5 of 49 CWRU records. [`SpeedEstimator::profile`] gives the window's speed profile:
+//! linear through the last two estimates, so a run-up without a tachometer is still
+//! analysed in orders.
 
-use crate::dsp::speed_estimate::{estimate_speed, SpeedEstimateError, SpeedSearch};
+use crate::dsp::order_tracking::SpeedProfile;
+use crate::dsp::speed_estimate::{estimate_speed, SpeedEstimate, SpeedEstimateError, SpeedSearch};
 
 /// Seconds of vibration an estimate reads (at least the window).
 pub const SPAN_S: f64 = 2.0;
+/// Relative speed change over [`SPAN_S`] beyond which only the newest window is read.
+pub const SPAN_CHANGE: f64 = 0.01;
 
 /// The estimate's state for one channel.
 #[derive(Debug, Clone)]
@@ -20,6 +30,8 @@ pub struct SpeedEstimator {
     history: Vec<f64>,
     end_s: f64,
     fs: f64,
+    /// The last three estimates: (centre of the span read [s], speed [Hz]).
+    track: Vec<(f64, f64)>,
 }
 
 impl SpeedEstimator {
@@ -32,6 +44,7 @@ impl SpeedEstimator {
             history: Vec::new(),
             end_s: f64::NAN,
             fs: f64::NAN,
+            track: Vec::new(),
         }
     }
 
@@ -43,21 +56,114 @@ impl SpeedEstimator {
         fs: f64,
         end_s: f64,
     ) -> Result<Option<f64>, SpeedEstimateError> {
-        self.join(block, fs, end_s);
+        if !self.join(block, fs, end_s) {
+            self.track.clear();
+        }
         if self.history.len() < self.span(block.len(), fs) {
             return Ok(None);
         }
-        estimate_speed(&self.history, fs, &self.nominal).map(|e| Some(e.shaft_hz))
+        // the whole span, unless the track moves; the newest window alone when the span
+        // has no ridge (the first 2 s of a run-up smear the lines over 4 Hz)
+        let whole = self.history.len();
+        let window = block.len().min(whole);
+        let mut best = Err(SpeedEstimateError::NoRidge {
+            low_hz: 0.0,
+            high_hz: 0.0,
+        });
+        for read in if self.moving() {
+            vec![window]
+        } else {
+            vec![whole, window]
+        } {
+            best = self.estimate_on(read, fs, end_s);
+            if best.is_ok() {
+                break;
+            }
+        }
+        let (centre_s, e) = best?;
+        self.track.push((centre_s, e.shaft_hz));
+        if self.track.len() > 3 {
+            self.track.remove(0);
+        }
+        Ok(Some(e.shaft_hz))
     }
 
-    /// Samples an estimate reads: [`SPAN_S`], or the block when longer.
+    /// The estimate on the newest `read` samples of the history (last at `end_s`): around
+    /// the nameplate speed and around the track's prediction, the better; with the centre
+    /// time of the samples read.
+    fn estimate_on(
+        &self,
+        read: usize,
+        fs: f64,
+        end_s: f64,
+    ) -> Result<(f64, SpeedEstimate), SpeedEstimateError> {
+        let signal = &self.history[self.history.len() - read..];
+        let centre_s = end_s - 0.5 * (read.max(1) - 1) as f64 / fs;
+        let around_nominal = estimate_speed(signal, fs, &self.nominal);
+        let around_track = self.predict(centre_s).map(|hz| {
+            let mut search = self.nominal.clone();
+            search.nominal_hz = hz;
+            estimate_speed(signal, fs, &search)
+        });
+        let best = match around_track {
+            Some(tracked) => better(around_nominal, tracked),
+            None => around_nominal,
+        };
+        best.map(|e| (centre_s, e))
+    }
+
+    /// The speed profile over [t0_s, t1_s]: linear along the track's slope while it moves
+    /// ([`Self::slope`]), else the last estimate held; `None` before the first estimate.
+    pub fn profile(&self, t0_s: f64, t1_s: f64) -> Option<SpeedProfile> {
+        let &(tb, fb) = self.track.last()?;
+        match self.slope() {
+            Some(slope) => {
+                let at = |t: f64| (fb + slope * (t - tb)).clamp(0.5 * fb, 2.0 * fb);
+                SpeedProfile::from_samples(&[t0_s, t1_s], &[at(t0_s), at(t1_s)]).ok()
+            }
+            None => SpeedProfile::constant(fb).ok(),
+        }
+    }
+
+    /// The track's slope [Hz/s] when the last three estimates agree that the speed moves:
+    /// both steps of the same sign, within a factor 2 of each other, and more than
+    /// [`SPAN_CHANGE`] over [`SPAN_S`]. One estimate off (a 1 s window now and then names
+    /// a neighbouring harmonic, 10 % off) is no ramp: on constant-speed CWRU records a
+    /// slope from two estimates ran the profile 40 % away.
+    fn slope(&self) -> Option<f64> {
+        let [(t0, f0), (t1, f1), (t2, f2)] = *self.track.as_slice() else {
+            return None;
+        };
+        if !(t1 > t0 && t2 > t1) {
+            return None;
+        }
+        let (a, b) = ((f1 - f0) / (t1 - t0), (f2 - f1) / (t2 - t1));
+        let agree = a * b > 0.0 && (a / b).abs() <= 2.0 && (b / a).abs() <= 2.0;
+        (agree && (b * SPAN_S / f2).abs() > SPAN_CHANGE).then_some(b)
+    }
+
+    /// The track's speed at `t_s` along its slope, if it moves and its prediction lies
+    /// off the nameplate search's centre by more than half the search range.
+    fn predict(&self, t_s: f64) -> Option<f64> {
+        let &(tb, fb) = self.track.last()?;
+        let hz = (fb + self.slope()? * (t_s - tb)).max(0.5 * fb);
+        ((hz / self.nominal.nominal_hz - 1.0).abs() > 0.5 * self.nominal.range).then_some(hz)
+    }
+
+    /// Whether the track moves ([`Self::slope`]).
+    fn moving(&self) -> bool {
+        self.slope().is_some()
+    }
+
+    /// Samples an estimate reads at most: [`SPAN_S`], or the block when longer.
     fn span(&self, block_len: usize, fs: f64) -> usize {
         ((SPAN_S * fs).round() as usize).max(block_len)
     }
 
     /// Appends the samples of `block` after the history's end when it continues it
     /// (same rate, overlapping or adjacent), else starts over from it; keeps [`SPAN_S`].
-    fn join(&mut self, block: &[f64], fs: f64, end_s: f64) {
+    /// Returns whether it continued.
+    fn join(&mut self, block: &[f64], fs: f64, end_s: f64) -> bool {
         let new = ((end_s - self.end_s) * fs).round();
         let continues = fs == self.fs && new >= 0.0 && (new as usize) <= block.len();
         if continues {
@@ -72,6 +178,26 @@ impl SpeedEstimator {
         }
         self.end_s = end_s;
         self.fs = fs;
+        continues
+    }
+}
+
+/// The better-supported of two estimates: an estimate over none, then more clear
+/// harmonics, then the higher mean ln z.
+fn better(
+    a: Result<SpeedEstimate, SpeedEstimateError>,
+    b: Result<SpeedEstimate, SpeedEstimateError>,
+) -> Result<SpeedEstimate, SpeedEstimateError> {
+    match (a, b) {
+        (Ok(x), Ok(y)) => Ok(
+            if (y.clear_harmonics, y.score) > (x.clear_harmonics, x.score) {
+                y
+            } else {
+                x
+            },
+        ),
+        (Ok(x), Err(_)) | (Err(_), Ok(x)) => Ok(x),
+        (Err(e), Err(_)) => Err(e),
     }
 }
 
