@@ -67,6 +67,14 @@ pub struct SpeedSearch {
 }
 
 impl SpeedSearch {
+    /// The speeds searched: nominal x (1 -+ range) [Hz].
+    pub fn bounds_hz(&self) -> (f64, f64) {
+        (
+            self.nominal_hz * (1.0 - self.range),
+            self.nominal_hz * (1.0 + self.range),
+        )
+    }
+
     /// Search +-15 % around `nominal_hz` with 10 harmonics, excluding 50 and 60 Hz mains.
     pub fn around(nominal_hz: f64) -> SpeedSearch {
         SpeedSearch {
@@ -158,10 +166,7 @@ pub fn estimate_from_spectrum(
     search: &SpeedSearch,
 ) -> Result<SpeedEstimate, SpeedEstimateError> {
     let df = spectrum.step_hz;
-    let (low_hz, high_hz) = (
-        search.nominal_hz * (1.0 - search.range),
-        search.nominal_hz * (1.0 + search.range),
-    );
+    let (low_hz, high_hz) = search.bounds_hz();
     // harmonics that fit on the axis (with room for the floor window)
     let top = spectrum.max_hz() - FLOOR_HALF_BINS as f64 * df;
     let harmonics = (1..=search.harmonics)

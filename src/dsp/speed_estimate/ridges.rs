@@ -67,7 +67,7 @@ pub fn estimate_in_envelope(
 ) -> Result<SpeedEstimate, SpeedEstimateError> {
     let mut search = search.clone();
     search.harmonics = search.harmonics.min(ENVELOPE_HARMONICS);
-    let top_hz = search.harmonics as f64 * search.nominal_hz * (1.0 + search.range);
+    let top_hz = search.harmonics as f64 * search.bounds_hz().1;
     let band = broad_demodulation_band(fs, top_hz);
     let spectrum = envelope_spectrum(signal, fs, band)?;
     let mut e = estimate_from_spectrum(&spectrum, &search)?;
@@ -80,10 +80,7 @@ pub fn estimate_in_envelope(
         .filter(|h| !h.mains)
         .map_or(0.0, |h| h.z);
     if fundamental < RIDGE_Z {
-        let (low_hz, high_hz) = (
-            search.nominal_hz * (1.0 - search.range),
-            search.nominal_hz * (1.0 + search.range),
-        );
+        let (low_hz, high_hz) = search.bounds_hz();
         return Err(SpeedEstimateError::NoRidge { low_hz, high_hz });
     }
     e.ridge = Ridge::EnvelopeHarmonics;

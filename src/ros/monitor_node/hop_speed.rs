@@ -6,8 +6,8 @@
 //!   vibration ([`SpeedEstimator`]: shaft harmonics near the nameplate speed, +-
 //!   `speed_search_fraction`, then around the last estimate); it is published on
 //!   `speed_estimate` and shown in /diagnostics next to the measured speed. With
-//!   `speed_input: estimate` the track of the estimates (linear through the last two,
-//!   [`SpeedEstimator::profile`]) is the window's speed profile.
+//!   `speed_input: estimate` the track of the estimates ([`SpeedEstimator::profile`]:
+//!   along a ramp's slope, else the last estimate held) is the window's speed profile.
 //! - Order tracking: when the speed varies within the window by more than
 //!   `order_tracking_speed_change` ((max - min) / mean; `order_tracking: auto`), or always
 //!   (`always`), the block is resampled to constant shaft angle
@@ -112,13 +112,16 @@ impl ChannelSpeed {
         s: &MonitorSettings,
     ) -> Result<HopSignal, HopSkipped> {
         let t0_s = end_s - (block.len().max(1) - 1) as f64 / fs;
+        // the track of the estimates over the window, when this hop has an estimate
+        let mut estimate_profile = None;
         if let Some(tracker) = self.tracker.as_mut() {
             match tracker.update(&block, fs, end_s) {
                 Ok(Some(hz)) => {
                     // the estimate for this window: the track's mean over it
-                    let mean = tracker
-                        .profile(t0_s, end_s)
-                        .map_or(hz, |p| window_mean_hz(&p, t0_s, end_s));
+                    estimate_profile = tracker.profile(t0_s, end_s);
+                    let mean = estimate_profile
+                        .as_ref()
+                        .map_or(hz, |p| window_mean_hz(p, t0_s, end_s));
                     self.estimate_rpm = Some(mean * 60.0);
                     self.estimate_error = None;
                 }
@@ -138,10 +141,7 @@ impl ChannelSpeed {
             }
         }
         let profile = if self.input == SpeedInput::Estimate {
-            // the track of the estimates (linear through the last two) over the window
-            self.estimate_rpm
-                .and_then(|_| self.tracker.as_ref()?.profile(t0_s, end_s))
-                .ok_or(HopSkipped::Problem(InputProblem::SpeedMissing))?
+            estimate_profile.ok_or(HopSkipped::Problem(InputProblem::SpeedMissing))?
         } else {
             let track = track.ok_or(HopSkipped::Problem(InputProblem::SpeedMissing))?;
             track.profile(t0_s, end_s).map_err(|e| match e {

@@ -4,15 +4,15 @@
 //! alone resolves 1 Hz and now and then names a harmonic for its neighbour, 10 % off),
 //! searched around `nominal_rpm` +- `speed_search_fraction` on every hop (a search
 //! narrowed around the last estimate alone kept the first hop's error: on 4 of 49 CWRU
-//! records a 1 s first window locked 10 % low) and, once two estimates make a track,
-//! also around the track's prediction with the same relative range (a run-up or a
-//! coast-down beyond the nameplate range): the better-supported of the two is kept.
-//! While the track moves by more than [`SPAN_CHANGE`] over [`SPAN_S`], only the newest
-//! window is read (2 s of a run-up smear the lines over twice the change). No estimate
-//! before [`SPAN_S`] have arrived: on 1 s the estimate was 10 % off on the first hop of
-//! 5 of 49 CWRU records. [`SpeedEstimator::profile`] gives the window's speed profile:
-//! linear through the last two estimates, so a run-up without a tachometer is still
-//! analysed in orders.
+//! records a 1 s first window locked 10 % low) and, once the last three estimates agree
+//! on a slope (the track moves: [`SpeedEstimator::slope`]), also around the track's
+//! prediction with the same relative range (a run-up or a coast-down beyond the
+//! nameplate range): the better-supported of the two is kept. While the track moves,
+//! only the newest window is read (2 s of a run-up smear the lines over twice the
+//! change). No estimate before [`SPAN_S`] have arrived: on 1 s the estimate was 10 % off
+//! on the first hop of 5 of 49 CWRU records. [`SpeedEstimator::profile`] gives the
+//! window's speed profile: along the track's slope while it moves, else the last
+//! estimate held, so a run-up without a tachometer is still analysed in orders.
 
 use crate::dsp::order_tracking::SpeedProfile;
 use crate::dsp::speed_estimate::{estimate_speed, SpeedEstimate, SpeedEstimateError, SpeedSearch};
@@ -64,23 +64,16 @@ impl SpeedEstimator {
         }
         // the whole span, unless the track moves; the newest window alone when the span
         // has no ridge (the first 2 s of a run-up smear the lines over 4 Hz)
-        let whole = self.history.len();
-        let window = block.len().min(whole);
-        let mut best = Err(SpeedEstimateError::NoRidge {
-            low_hz: 0.0,
-            high_hz: 0.0,
-        });
-        for read in if self.moving() {
-            vec![window]
+        let window = block.len().min(self.history.len());
+        let first = if self.moving() {
+            window
         } else {
-            vec![whole, window]
-        } {
-            best = self.estimate_on(read, fs, end_s);
-            if best.is_ok() {
-                break;
-            }
-        }
-        let (centre_s, e) = best?;
+            self.history.len()
+        };
+        let (centre_s, e) = match self.estimate_on(first, fs, end_s) {
+            Err(_) if first != window => self.estimate_on(window, fs, end_s),
+            read => read,
+        }?;
         self.track.push((centre_s, e.shaft_hz));
         if self.track.len() > 3 {
             self.track.remove(0);
