@@ -173,13 +173,15 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
         }
     }
     // Floors, not targets (docs/diagnosis-evaluation.md, "The monitor's verdict"):
-    // measured 9 of 62 records where the accumulated verdict (1 s windows averaged) and
-    // the whole-record diagnosis part: fan-end ball records where the monitor finds the
-    // ball (287-289, the whole record says none) or turns inner race (283, 291, 292),
-    // OR007@12 2/3 HP turning inner race, OR007@3 2 HP never outer race. Of these, 5
-    // name a wrong family (inner race on ball and OR007@12 records) on some hop. The
-    // goal is 0 of each; a change that makes more records disagree, or more name a wrong
-    // family, fails here.
+    // measured 7 of 62 records where the accumulated verdict (1 s windows averaged) and
+    // the whole-record diagnosis part, all fan-end (6203): ball records where the
+    // monitor finds the ball (288, 289; the whole record says none) or turns inner race
+    // (283, 291, 292), OR007@12 3 HP turning inner race, OR007@3 2 HP never outer race.
+    // Of these and the rest, 5 name a wrong family (inner race on ball 283/291/292,
+    // OR007@12 3 HP, OR007@3 1 HP) on some hop. (With a whole kurtogram per hop instead
+    // of one of the hop's new samples: 9 disagreed, 5 named a wrong family.) The goal is
+    // 0 of each; a change that makes more records disagree, or more name a wrong family,
+    // fails here.
     eprintln!(
         "{} of {} records disagree:\n{}\n{} name a wrong family on some hop:\n{}",
         failures.len(),
@@ -189,7 +191,7 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
         wrong_family.join("\n")
     );
     assert!(
-        failures.len() <= 9,
+        failures.len() <= 7,
         "{} of {} records:\n{}",
         failures.len(),
         all.len(),

@@ -181,6 +181,9 @@ fn check_config(c: &AnalysisConfig) -> Result<(), DiagnosisError> {
     if c.line_halfwidth_bins > 10 {
         return bad("line_halfwidth_bins must be <= 10");
     }
+    if !(c.kurtogram_newest_fraction > 0.0 && c.kurtogram_newest_fraction <= 1.0) {
+        return bad("kurtogram_newest_fraction must be in (0, 1]");
+    }
     Ok(())
 }
 
@@ -244,7 +247,8 @@ fn run_paths(
             ("M3 user band", (low_hz, high_hz))
         }
         BandChoice::Kurtogram => {
-            let (band, k) = kurtogram_band(band_signal, fs, top_hz)?;
+            let (band, k) =
+                kurtogram_band(band_signal, fs, top_hz, config.kurtogram_newest_fraction)?;
             kurtogram = Some(k);
             ("M3 kurtogram band", band)
         }
@@ -258,21 +262,57 @@ fn run_paths(
     Ok((paths, kurtogram))
 }
 
-/// The fast kurtogram's most impulsive band among those at least `top_hz` wide (so that
-/// the envelope spectrum reaches every searched line) and starting at or above
-/// [`lowest_band_edge`]; the broad band when no cell qualifies. Also the kurtogram.
+/// The fast kurtogram's band for lines up to `top_hz` (see [`band_from_kurtogram`]), and
+/// the kurtogram: of the whole `signal` with every level when `newest_fraction` is 1,
+/// else of its newest `newest_fraction` and only as deep as the band can be.
 fn kurtogram_band(
     signal: &[f64],
     fs: f64,
     top_hz: f64,
+    newest_fraction: f64,
 ) -> Result<((f64, f64), dsp::Kurtogram), DiagnosisError> {
-    let k = dsp::kurtogram(signal, fs, None)?;
-    let band = match k.best_with_min_bandwidth(top_hz.min(0.25 * fs), lowest_band_edge(fs, top_hz))
-    {
+    let k = if newest_fraction < 1.0 {
+        let keep = ((signal.len() as f64 * newest_fraction).round() as usize).min(signal.len());
+        let newest = &signal[signal.len() - keep..];
+        let depth = kurtogram_depth_for(newest.len(), fs, top_hz);
+        dsp::kurtogram(newest, fs, Some(depth))?
+    } else {
+        dsp::kurtogram(signal, fs, None)?
+    };
+    Ok((band_from_kurtogram(&k, fs, top_hz)?, k))
+}
+
+/// Narrowest band the kurtogram may choose for lines up to `top_hz`: as wide as the
+/// lines reach (so that the envelope spectrum holds every searched line), at most fs / 4.
+fn min_band_width_hz(fs: f64, top_hz: f64) -> f64 {
+    top_hz.min(0.25 * fs)
+}
+
+/// The band the fast kurtogram `k` (of a block at `fs`) offers for lines up to `top_hz`:
+/// its most impulsive cell at least as wide as the lines reach and starting at or above
+/// [`lowest_band_edge`]; the broad band when no cell qualifies.
+pub fn band_from_kurtogram(
+    k: &dsp::Kurtogram,
+    fs: f64,
+    top_hz: f64,
+) -> Result<(f64, f64), DiagnosisError> {
+    let cell =
+        k.best_with_min_bandwidth(min_band_width_hz(fs, top_hz), lowest_band_edge(fs, top_hz));
+    Ok(match cell {
         Some(cell) => k.band_of(&cell)?,
         None => broad_demodulation_band(fs, top_hz),
-    };
-    Ok((band, k))
+    })
+}
+
+/// The depth of a kurtogram of `len` samples at `fs` that offers every cell
+/// [`band_from_kurtogram`] may choose for lines up to `top_hz` (at most the default
+/// depth): deeper rows are narrower than the lines reach.
+pub fn kurtogram_depth_for(len: usize, fs: f64, top_hz: f64) -> usize {
+    dsp::level_for_bandwidth(
+        fs,
+        min_band_width_hz(fs, top_hz),
+        dsp::default_max_level(len),
+    )
 }
 
 #[cfg(test)]

@@ -109,6 +109,14 @@ pub struct AnalysisConfig {
     pub max_score_ratio: f64,
     /// Demodulation band choice (kurtogram unless the user fixes it).
     pub band: BandChoice,
+    /// The part of the block, its newest samples, the fast kurtogram reads, in (0, 1]:
+    /// 1 the whole block, every level (`bearing diagnose` plots it). Below 1 the
+    /// kurtogram also stops at the deepest level that can hold the band (the band is
+    /// the same, see [`crate::diagnosis::kurtogram_depth_for`]). The monitor reads the
+    /// samples new since its previous hop (hop / window, 0.5 by default): each sample
+    /// informs one band choice, at under half the cost of a whole kurtogram per hop.
+    #[serde(default = "whole_block")]
+    pub kurtogram_newest_fraction: f64,
     /// Cepstral pre-whitening paths (M2, and M3 on the whitened signal).
     pub prewhiten: bool,
     /// ISO 10816-3 machine group and support for the zone.
@@ -119,6 +127,10 @@ pub struct AnalysisConfig {
     pub calibration_gain: Option<f64>,
     /// Calibrated equivalent defect size that counts as the error level [m].
     pub error_defect_m: f64,
+}
+
+fn whole_block() -> f64 {
+    1.0
 }
 
 impl Default for AnalysisConfig {
@@ -136,6 +148,7 @@ impl Default for AnalysisConfig {
             speed_refine_range: SPEED_REFINE_RANGE,
             max_score_ratio: 0.5,
             band: BandChoice::Kurtogram,
+            kurtogram_newest_fraction: whole_block(),
             prewhiten: true,
             machine_group: MachineGroup::Medium,
             support: Support::Rigid,

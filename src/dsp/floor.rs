@@ -68,23 +68,35 @@ impl NormalizedSpectrum {
         let guard = exclude_bins + FLOOR_GUARD_BINS;
         let mut z = vec![0.0; n];
         let mut floor_amplitude = vec![0.0; n];
-        let mut window: Vec<f64> = Vec::with_capacity(2 * half);
         let is_masked = |i: usize| masked.get(i).copied().unwrap_or(false);
+        let top = n.saturating_sub(1);
+        // The floor window of bin i: [i - half, i - guard - 1] and [i + guard + 1, i + half]
+        // within [1, n - 1], masked bins left out. Both parts only move up with i, so the
+        // window is kept sorted and updated by the bins that leave and enter each part
+        // (the same median as sorting every window, at a few bins' cost per bin).
+        let mut window = SortedWindow::default();
+        let (mut left, mut right) = (Span::EMPTY, Span::EMPTY);
         for i in 1..=last {
-            window.clear();
-            let lo = i.saturating_sub(half).max(1);
-            let hi = (i + half).min(n.saturating_sub(1));
-            window.extend(
-                (lo..=hi)
-                    .filter(|&j| j.abs_diff(i) > guard && !is_masked(j))
-                    .filter_map(|j| power.get(j).copied()),
-            );
-            if window.len() < FLOOR_MIN_BINS {
-                continue;
+            let new_left = Span::new(i.saturating_sub(half).max(1), i.checked_sub(guard + 1));
+            let new_right = Span::new(i + guard + 1, Some((i + half).min(top)));
+            for span in [(&mut left, new_left), (&mut right, new_right)] {
+                let (old, new) = span;
+                for j in old.leaving(&new) {
+                    if !is_masked(j) {
+                        window.remove(power[j]);
+                    }
+                }
+                for j in new.entering(old) {
+                    if !is_masked(j) {
+                        window.insert(power[j]);
+                    }
+                }
+                *old = new;
             }
-            let mid = window.len() / 2;
-            let (_, median, _) = window.select_nth_unstable_by(mid, f64::total_cmp);
-            let mean = *median / floor_median;
+            let Some(median) = window.median(FLOOR_MIN_BINS) else {
+                continue;
+            };
+            let mean = median / floor_median;
             if mean > 0.0 && mean.is_finite() {
                 floor_amplitude[i] = mean.sqrt();
                 if !is_masked(i) {
@@ -132,6 +144,78 @@ impl NormalizedSpectrum {
     }
 }
 
+/// An inclusive run of bins `lo..=hi` (empty when `hi < lo`) that only moves up.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    lo: usize,
+    hi: usize,
+}
+
+impl Span {
+    const EMPTY: Span = Span { lo: 1, hi: 0 };
+
+    /// `lo..=hi`, empty when `hi` is None (below bin 0) or below `lo`.
+    fn new(lo: usize, hi: Option<usize>) -> Span {
+        match hi {
+            Some(hi) if hi >= lo => Span { lo, hi },
+            _ => Span::EMPTY,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.hi < self.lo
+    }
+
+    /// Bins of `self` not in `next` (a span at or above it).
+    fn leaving(&self, next: &Span) -> std::ops::Range<usize> {
+        if self.is_empty() {
+            return 0..0;
+        }
+        let end = if next.is_empty() {
+            self.hi + 1
+        } else {
+            (self.hi + 1).min(next.lo)
+        };
+        self.lo..end.max(self.lo)
+    }
+
+    /// Bins of `self` not in `previous` (a span at or below it).
+    fn entering(&self, previous: &Span) -> std::ops::Range<usize> {
+        if self.is_empty() {
+            return 0..0;
+        }
+        let start = if previous.is_empty() {
+            self.lo
+        } else {
+            self.lo.max(previous.hi + 1)
+        };
+        start.min(self.hi + 1)..self.hi + 1
+    }
+}
+
+/// A multiset of powers kept sorted (total order), for running medians.
+#[derive(Debug, Default)]
+struct SortedWindow(Vec<f64>);
+
+impl SortedWindow {
+    fn insert(&mut self, v: f64) {
+        let at = self.0.partition_point(|x| x.total_cmp(&v).is_lt());
+        self.0.insert(at, v);
+    }
+
+    fn remove(&mut self, v: f64) {
+        let at = self.0.partition_point(|x| x.total_cmp(&v).is_lt());
+        if self.0.get(at).is_some_and(|x| x.total_cmp(&v).is_eq()) {
+            self.0.remove(at);
+        }
+    }
+
+    /// The element at len / 2 (the upper median), None with fewer than `least` elements.
+    fn median(&self, least: usize) -> Option<f64> {
+        (self.0.len() >= least).then(|| self.0[self.0.len() / 2])
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,5 +235,63 @@ mod tests {
         assert_eq!(bin, 200);
         assert!((z - 100.0 * std::f64::consts::LN_2).abs() < 1e-9, "{z}");
         assert!((ns.z[300] - std::f64::consts::LN_2).abs() < 1e-9);
+    }
+
+    /// The running median of the floor window, sorted afresh for every bin.
+    fn brute_force_floor(
+        power: &[f64],
+        last: usize,
+        half: usize,
+        guard: usize,
+        masked: &[bool],
+    ) -> Vec<Option<f64>> {
+        let n = power.len();
+        (1..=last)
+            .map(|i| {
+                let lo = i.saturating_sub(half).max(1);
+                let hi = (i + half).min(n - 1);
+                let mut w: Vec<f64> = (lo..=hi)
+                    .filter(|&j| j.abs_diff(i) > guard && !masked[j])
+                    .map(|j| power[j])
+                    .collect();
+                w.sort_by(f64::total_cmp);
+                (w.len() >= FLOOR_MIN_BINS).then(|| w[w.len() / 2])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_running_floor_is_the_median_of_each_window() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        for (n, halfwidth_hz, exclude, mask_every) in [
+            (400, 10.0, 1, 7),
+            (90, 30.0, 4, 0),
+            (1000, 12.5, 0, 3),
+            (50, 40.0, 10, 5),
+        ] {
+            // ties included: powers drawn from a few levels
+            let values: Vec<f64> = (0..n)
+                .map(|_| f64::from(rng.random_range(1..6u8)))
+                .collect();
+            let masked: Vec<bool> = (0..n)
+                .map(|i| mask_every > 0 && i % mask_every == 0)
+                .collect();
+            let s = Spectrum {
+                start_hz: 0.0,
+                step_hz: 0.5,
+                values: values.clone(),
+            };
+            let max_hz = 0.5 * (n - 1) as f64;
+            let ns = NormalizedSpectrum::new(&s, max_hz, halfwidth_hz, exclude, masked.clone());
+            let power: Vec<f64> = values.iter().map(|a| a * a).collect();
+            let half = ((halfwidth_hz / 0.5).round() as usize).max(FLOOR_MIN_BINS);
+            let expected =
+                brute_force_floor(&power, n - 1, half, exclude + FLOOR_GUARD_BINS, &masked);
+            for (i, e) in (1..n).zip(expected) {
+                let want = e.map_or(0.0, |m| (m / std::f64::consts::LN_2).sqrt());
+                assert_eq!(ns.floor_amplitude[i], want, "n {n}, bin {i}");
+            }
+        }
     }
 }

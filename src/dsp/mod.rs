@@ -26,7 +26,8 @@ pub use envelope::{
 pub use filter::{bandpass, BandMask};
 pub use floor::NormalizedSpectrum;
 pub use kurtogram::{
-    default_max_level, kurtogram, max_level_for, BandSelection, Kurtogram, KurtogramCell,
+    default_max_level, kurtogram, level_for_bandwidth, max_level_for, BandSelection, Kurtogram,
+    KurtogramCell,
 };
 pub use levels::{
     overall_levels, plain_kurtosis, rms, velocity_from_acceleration, velocity_rms, OverallLevels,

@@ -284,6 +284,26 @@ pub fn kurtogram(signal: &[f64], fs: f64, max_level: Option<usize>) -> Result<Ku
     Ok(result)
 }
 
+/// The deepest level whose rows hold a cell at least `min_bandwidth_hz` wide (level L
+/// is fs / 2^(L+1) wide; a triple row L + log2(3) - 1 needs the binary level above it),
+/// within 1 ..= `limit`: a kurtogram this deep offers every cell that
+/// [`Kurtogram::best_with_min_bandwidth`] may choose, at a fraction of the cost.
+pub fn level_for_bandwidth(fs: f64, min_bandwidth_hz: f64, limit: usize) -> usize {
+    // deepest level value wide enough: fs / 2^(L+1) >= min (as best_with_min_bandwidth's
+    // tolerance has it)
+    let d = (fs / (min_bandwidth_hz * (1.0 - 1e-12))).log2() - 1.0;
+    let limit = limit.max(1);
+    if !d.is_finite() {
+        return limit;
+    }
+    let third = 3f64.log2() - 1.0;
+    let binary = d.floor();
+    let triple = (d - third).floor() + third;
+    // a binary row L needs depth L; a triple row k + log2(3) needs depth k + 2
+    let deepest = binary.max(triple);
+    (deepest.ceil().max(1.0) as usize).min(limit)
+}
+
 /// Kurtosis of a complex band signal about its mean, minus 2 (0 for circular Gaussian).
 fn complex_kurtosis(re: &[f64], im: &[f64]) -> f64 {
     let n = re.len().min(im.len());

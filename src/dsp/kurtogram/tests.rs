@@ -177,3 +177,47 @@ fn bad_input_and_fixed_band_bypass() {
     };
     assert!(bad.select(&x, 1000.0).is_err());
 }
+
+#[test]
+fn a_kurtogram_as_deep_as_the_bandwidth_needs_offers_the_same_cell() {
+    let fs = 25_600.0;
+    for (resonance_hz, min_bandwidth_hz) in [
+        (5_000.0, 535.0),
+        (9_000.0, 900.0),
+        (3_000.0, 1_700.0),
+        (7_000.0, 250.0),
+    ] {
+        let x = sum(&[
+            &impulse_train_resonance(25_600, fs, 87.0, resonance_hz, 0.02, 1.0),
+            &white_noise(25_600, 0.5, 4),
+        ]);
+        let full = kurtogram(&x, fs, None).unwrap();
+        let depth = level_for_bandwidth(fs, min_bandwidth_hz, full.max_level);
+        let shallow = kurtogram(&x, fs, Some(depth)).unwrap();
+        assert!(depth <= full.max_level);
+        let pick = |k: &Kurtogram| k.best_with_min_bandwidth(min_bandwidth_hz, 1_000.0);
+        assert_eq!(
+            pick(&shallow),
+            pick(&full),
+            "{resonance_hz} Hz, {min_bandwidth_hz} Hz"
+        );
+        // every row wide enough is there, and one level less would miss one
+        let wide_enough = |k: &Kurtogram| -> Vec<f64> {
+            k.levels
+                .iter()
+                .copied()
+                .filter(|l| fs / 2f64.powf(l + 1.0) >= min_bandwidth_hz)
+                .collect()
+        };
+        assert_eq!(wide_enough(&shallow), wide_enough(&full));
+        if depth > 1 {
+            let shallower = kurtogram(&x, fs, Some(depth - 1)).unwrap();
+            assert!(wide_enough(&shallower).len() < wide_enough(&full).len());
+        }
+    }
+    assert_eq!(level_for_bandwidth(25_600.0, 535.0, 6), 4);
+    assert_eq!(level_for_bandwidth(25_600.0, 530.0, 6), 5);
+    assert_eq!(level_for_bandwidth(12_000.0, 535.0, 6), 3);
+    assert_eq!(level_for_bandwidth(25_600.0, 100.0, 6), 6);
+    assert_eq!(level_for_bandwidth(25_600.0, 20_000.0, 6), 1);
+}

@@ -111,6 +111,25 @@ impl SpeedProfile {
             .angle_rev
             .partition_point(|&a| a <= angle_rev)
             .saturating_sub(1);
+        self.time_at_angle_in_segment(angle_rev, i)
+    }
+
+    /// [`Self::time_at_angle`] for angles read in increasing order: `cursor` (start at 0)
+    /// is the profile segment of the previous angle and only moves forward.
+    pub fn time_at_increasing_angle(&self, angle_rev: f64, cursor: &mut usize) -> f64 {
+        while self
+            .angle_rev
+            .get(*cursor + 1)
+            .is_some_and(|&a| a <= angle_rev)
+        {
+            *cursor += 1;
+        }
+        self.time_at_angle_in_segment(angle_rev, *cursor)
+    }
+
+    /// The time at `angle_rev` within segment `i` (from sample i; before the first or
+    /// after the last sample, at that sample's speed).
+    fn time_at_angle_in_segment(&self, angle_rev: f64, i: usize) -> f64 {
         let da = angle_rev - self.angle_rev[i];
         let (t0, f0) = (self.times_s[i], self.shaft_hz[i]);
         if da < 0.0 || i + 1 == self.times_s.len() {
@@ -204,6 +223,21 @@ mod tests {
             let (lo, hi) = p.range_hz(t, t + 3.0);
             let mean = p.mean_hz(t, t + 3.0);
             prop_assert!(lo <= mean * (1.0 + 1e-12) && mean <= hi * (1.0 + 1e-12));
+        }
+
+        #[test]
+        fn increasing_angles_read_with_a_cursor_give_the_same_times(
+            speeds in prop::collection::vec(0.5f64..100.0, 1..20),
+            start in -5.0f64..40.0,
+            step in 0.01f64..3.0,
+        ) {
+            let times: Vec<f64> = (0..speeds.len()).map(|i| 1.3 * i as f64).collect();
+            let p = SpeedProfile::from_samples(&times, &speeds).unwrap();
+            let mut cursor = 0;
+            for k in 0..200 {
+                let a = start + k as f64 * step;
+                prop_assert_eq!(p.time_at_increasing_angle(a, &mut cursor), p.time_at_angle(a));
+            }
         }
     }
 }

@@ -90,9 +90,10 @@ pub fn resample_to_angle(
         });
     }
     let kernel = kernel_table();
+    let mut segment = 0;
     let samples = (0..count)
         .map(|i| {
-            let t = profile.time_at_angle(a0 + i as f64 / samples_per_rev);
+            let t = profile.time_at_increasing_angle(a0 + i as f64 / samples_per_rev, &mut segment);
             interpolate(signal, (t - t0_s) * fs, &kernel)
         })
         .collect();

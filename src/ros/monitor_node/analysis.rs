@@ -46,9 +46,12 @@ const ROLLING_ELEMENT_EXTRA_SLIP: f64 = 0.01;
 /// The analysis settings of every hop. The speed input is used as it is: a refinement per
 /// 1 s window would move the orders grid of the accumulated evidence from hop to hop
 /// (measured: 15 instead of 13 disagreements in tests/monitor_verdict.rs); the speed from
-/// the vibration is `speed_input: estimate`.
-fn monitor_config() -> AnalysisConfig {
+/// the vibration is `speed_input: estimate`. The kurtogram reads the samples new since
+/// the previous hop (measured: with a whole kurtogram per 1 s window, the slowest hops
+/// of the monitor bench were the kurtogram's, a third of a hop's cost).
+fn monitor_config(settings: &MonitorSettings) -> AnalysisConfig {
     AnalysisConfig {
+        kurtogram_newest_fraction: (settings.hop_s / settings.window_s).clamp(0.05, 1.0),
         slip_min: 1.0 - MONITOR_SLIP,
         slip_max: 1.0 + MONITOR_SLIP,
         rolling_element_extra_slip: ROLLING_ELEMENT_EXTRA_SLIP,
@@ -209,7 +212,7 @@ impl Channel {
             None
         };
         let expectation = prediction.as_ref().map(|p| &p.expectation);
-        let config = monitor_config();
+        let config = monitor_config(settings);
         let unit = Unit::MetersPerSecondSquared;
         let spectra_of_block =
             match diagnosis::block_spectra(&block, fs, unit, shaft_hz, bearing, &config) {
