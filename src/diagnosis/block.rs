@@ -317,8 +317,11 @@ pub fn kurtogram_depth_for(len: usize, fs: f64, top_hz: f64) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::refined_shaft_hz;
-    use crate::dsp::synthetic::{sum, tone, white_noise};
+    use super::{band_from_kurtogram, block_spectra, refined_shaft_hz};
+    use crate::bearing::Catalog;
+    use crate::diagnosis::{AnalysisConfig, DiagnosisError, Unit};
+    use crate::dsp;
+    use crate::dsp::synthetic::{impulse_train_resonance, sum, tone, white_noise};
 
     /// `k` shaft harmonics of `shaft_hz` in white noise, 4 s at 12 kHz.
     fn shaft_signal(shaft_hz: f64, harmonics: usize) -> Vec<f64> {
@@ -347,5 +350,49 @@ mod tests {
         // noise alone
         let noise = white_noise(48_000, 1.0, 3);
         assert_eq!(refined_shaft_hz(&noise, 12_000.0, 30.0, 0.03), 30.0);
+    }
+
+    #[test]
+    fn the_kurtogram_can_read_the_newest_part_of_the_block() {
+        let bearing = Catalog::builtin().get("SKF-6205").unwrap().clone();
+        let (fs, fr, n) = (25_600.0, 29.95, 25_600);
+        let unit = Unit::MetersPerSecondSquared;
+        // impacts ringing a 9 kHz resonance in the newest half only, 5 kHz in the oldest
+        let old = impulse_train_resonance(n / 2, fs, 162.0, 5_000.0, 0.02, 4.0);
+        let new = impulse_train_resonance(n / 2, fs, 162.0, 9_000.0, 0.02, 4.0);
+        let impacts: Vec<f64> = old.into_iter().chain(new).collect();
+        let x = sum(&[&impacts, &white_noise(n, 1.0, 3)]);
+        let band_of = |fraction: f64| {
+            let config = AnalysisConfig {
+                kurtogram_newest_fraction: fraction,
+                prewhiten: false,
+                ..AnalysisConfig::default()
+            };
+            let s = block_spectra(&x, fs, unit, fr, &bearing, &config).unwrap();
+            (s.paths.last().unwrap().band_hz, s.kurtogram.unwrap())
+        };
+        let (half, k) = band_of(0.5);
+        assert!(half[0] <= 9_000.0 && 9_000.0 <= half[1], "{half:?}");
+        // the same band as a kurtogram of every level of those samples
+        let top_hz = super::top_line_hz(
+            &crate::bearing::FaultOrders::of(&bearing),
+            fr,
+            &AnalysisConfig::default(),
+        );
+        let full = dsp::kurtogram(&x[n / 2..], fs, None).unwrap();
+        assert!(k.max_level < full.max_level);
+        let (lo, hi) = band_from_kurtogram(&full, fs, top_hz).unwrap();
+        assert_eq!(half, [lo, hi]);
+        // the whole block: every level
+        let (_, whole) = band_of(1.0);
+        assert_eq!(whole.max_level, dsp::default_max_level(n));
+        for bad in [0.0, -0.5, 1.5, f64::NAN] {
+            let config = AnalysisConfig {
+                kurtogram_newest_fraction: bad,
+                ..AnalysisConfig::default()
+            };
+            let e = block_spectra(&x, fs, unit, fr, &bearing, &config).unwrap_err();
+            assert!(matches!(e, DiagnosisError::BadConfig(_)), "{bad}: {e}");
+        }
     }
 }
