@@ -264,7 +264,8 @@ fn run_paths(
 
 /// The fast kurtogram's band for lines up to `top_hz` (see [`band_from_kurtogram`]), and
 /// the kurtogram: of the whole `signal` with every level when `newest_fraction` is 1,
-/// else of its newest `newest_fraction` and only as deep as the band can be.
+/// else of its newest `newest_fraction` (at least 2048 samples) and only as deep as the
+/// band can be.
 fn kurtogram_band(
     signal: &[f64],
     fs: f64,
@@ -272,7 +273,10 @@ fn kurtogram_band(
     newest_fraction: f64,
 ) -> Result<((f64, f64), dsp::Kurtogram), DiagnosisError> {
     let k = if newest_fraction < 1.0 {
-        let keep = ((signal.len() as f64 * newest_fraction).round() as usize).min(signal.len());
+        // never fewer samples than a block may have
+        let keep = ((signal.len() as f64 * newest_fraction).round() as usize)
+            .max(MIN_SAMPLES)
+            .min(signal.len());
         let newest = &signal[signal.len() - keep..];
         let depth = kurtogram_depth_for(newest.len(), fs, top_hz);
         dsp::kurtogram(newest, fs, Some(depth))?
