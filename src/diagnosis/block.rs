@@ -295,7 +295,7 @@ fn min_band_width_hz(fs: f64, top_hz: f64) -> f64 {
 /// The band the fast kurtogram `k` (of a block at `fs`) offers for lines up to `top_hz`:
 /// its most impulsive cell at least as wide as the lines reach and starting at or above
 /// [`lowest_band_edge`]; the broad band when no cell qualifies.
-pub fn band_from_kurtogram(
+fn band_from_kurtogram(
     k: &dsp::Kurtogram,
     fs: f64,
     top_hz: f64,
@@ -311,7 +311,7 @@ pub fn band_from_kurtogram(
 /// The depth of a kurtogram of `len` samples at `fs` that offers every cell
 /// [`band_from_kurtogram`] may choose for lines up to `top_hz` (at most the default
 /// depth): deeper rows are narrower than the lines reach.
-pub fn kurtogram_depth_for(len: usize, fs: f64, top_hz: f64) -> usize {
+fn kurtogram_depth_for(len: usize, fs: f64, top_hz: f64) -> usize {
     dsp::level_for_bandwidth(
         fs,
         min_band_width_hz(fs, top_hz),

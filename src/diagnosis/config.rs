@@ -112,7 +112,7 @@ pub struct AnalysisConfig {
     /// The part of the block, its newest samples, the fast kurtogram reads, in (0, 1]:
     /// 1 the whole block, every level (`bearing diagnose` plots it). Below 1 the
     /// kurtogram also stops at the deepest level that can hold the band (the band is
-    /// the same, see [`crate::diagnosis::kurtogram_depth_for`]). The monitor reads the
+    /// the same, see `block::kurtogram_depth_for`). The monitor reads the
     /// samples new since its previous hop (hop / window, 0.5 by default): each sample
     /// informs one band choice, at under half the cost of a whole kurtogram per hop.
     #[serde(default = "whole_block")]

@@ -60,10 +60,7 @@ mod block;
 mod chain;
 mod report;
 
-pub use block::{
-    band_from_kurtogram, block_spectra, kurtogram_depth_for, refined_shaft_hz, BlockSpectra,
-    PathSpectrum,
-};
+pub use block::{block_spectra, refined_shaft_hz, BlockSpectra, PathSpectrum};
 pub use chain::{analyze, decide};
 pub use config::{AnalysisConfig, BandChoice, MachineGroup, Support, Unit};
 pub use decision::Fault;

@@ -75,22 +75,20 @@ impl NormalizedSpectrum {
         // window is kept sorted and updated by the bins that leave and enter each part
         // (the same median as sorting every window, at a few bins' cost per bin).
         let mut window = SortedWindow::default();
-        let (mut left, mut right) = (Span::EMPTY, Span::EMPTY);
+        // half-open runs of bins; an empty run (start >= end) never ends past the next
+        // run's start, so the formulas below hold for empty runs too
+        let (mut left, mut right) = (0..0, 0..0);
         for i in 1..=last {
-            let new_left = Span::new(i.saturating_sub(half).max(1), i.checked_sub(guard + 1));
-            let new_right = Span::new(i + guard + 1, Some((i + half).min(top)));
-            for span in [(&mut left, new_left), (&mut right, new_right)] {
-                let (old, new) = span;
-                for j in old.leaving(&new) {
-                    if !is_masked(j) {
-                        window.remove(power[j]);
-                    }
-                }
-                for j in new.entering(old) {
-                    if !is_masked(j) {
-                        window.insert(power[j]);
-                    }
-                }
+            let new_left = i.saturating_sub(half).max(1)..i.saturating_sub(guard);
+            let new_right = i + guard + 1..(i + half).min(top) + 1;
+            for (old, new) in [(&mut left, new_left), (&mut right, new_right)] {
+                // both runs only move up: bins leave below the new start, enter past the old end
+                (old.start..old.end.min(new.start))
+                    .filter(|&j| !is_masked(j))
+                    .for_each(|j| window.remove(power[j]));
+                (new.start.max(old.end)..new.end)
+                    .filter(|&j| !is_masked(j))
+                    .for_each(|j| window.insert(power[j]));
                 *old = new;
             }
             let Some(median) = window.median(FLOOR_MIN_BINS) else {
@@ -141,55 +139,6 @@ impl NormalizedSpectrum {
             .filter(|&i| !self.masked.get(i).copied().unwrap_or(false))
             .map(|i| (i, self.z.get(i).copied().unwrap_or(0.0)))
             .max_by(|a, b| a.1.total_cmp(&b.1))
-    }
-}
-
-/// An inclusive run of bins `lo..=hi` (empty when `hi < lo`) that only moves up.
-#[derive(Debug, Clone, Copy)]
-struct Span {
-    lo: usize,
-    hi: usize,
-}
-
-impl Span {
-    const EMPTY: Span = Span { lo: 1, hi: 0 };
-
-    /// `lo..=hi`, empty when `hi` is None (below bin 0) or below `lo`.
-    fn new(lo: usize, hi: Option<usize>) -> Span {
-        match hi {
-            Some(hi) if hi >= lo => Span { lo, hi },
-            _ => Span::EMPTY,
-        }
-    }
-
-    fn is_empty(&self) -> bool {
-        self.hi < self.lo
-    }
-
-    /// Bins of `self` not in `next` (a span at or above it).
-    fn leaving(&self, next: &Span) -> std::ops::Range<usize> {
-        if self.is_empty() {
-            return 0..0;
-        }
-        let end = if next.is_empty() {
-            self.hi + 1
-        } else {
-            (self.hi + 1).min(next.lo)
-        };
-        self.lo..end.max(self.lo)
-    }
-
-    /// Bins of `self` not in `previous` (a span at or below it).
-    fn entering(&self, previous: &Span) -> std::ops::Range<usize> {
-        if self.is_empty() {
-            return 0..0;
-        }
-        let start = if previous.is_empty() {
-            self.lo
-        } else {
-            self.lo.max(previous.hi + 1)
-        };
-        start.min(self.hi + 1)..self.hi + 1
     }
 }
 
