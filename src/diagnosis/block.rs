@@ -204,18 +204,25 @@ fn overall_levels(
     })
 }
 
-fn path(
-    (name, kind): (&str, PathSignal),
+/// The envelope paths of one signal, one per (name, band): one forward FFT for all.
+fn paths_of(
+    kind: PathSignal,
     signal: &[f64],
     fs: f64,
-    band: (f64, f64),
-) -> Result<PathSpectrum, DiagnosisError> {
-    Ok(PathSpectrum {
-        name: name.to_string(),
-        signal: kind,
-        band_hz: [band.0, band.1],
-        spectrum: dsp::envelope_spectrum(signal, fs, band)?,
-    })
+    named_bands: &[(&str, (f64, f64))],
+) -> Result<Vec<PathSpectrum>, DiagnosisError> {
+    let bands: Vec<(f64, f64)> = named_bands.iter().map(|(_, band)| *band).collect();
+    let spectra = dsp::envelope_spectra(signal, fs, &bands)?;
+    Ok(named_bands
+        .iter()
+        .zip(spectra)
+        .map(|((name, band), spectrum)| PathSpectrum {
+            name: name.to_string(),
+            signal: kind,
+            band_hz: [band.0, band.1],
+            spectrum,
+        })
+        .collect())
 }
 
 fn run_paths(
@@ -230,15 +237,6 @@ fn run_paths(
     } else {
         None
     };
-    let mut paths = vec![path(("M1 raw", PathSignal::Raw), accel, fs, broad)?];
-    if let Some(w) = &whitened {
-        paths.push(path(
-            ("M2 prewhitened", PathSignal::Prewhitened),
-            w,
-            fs,
-            broad,
-        )?);
-    }
     let band_signal = whitened.as_deref().unwrap_or(accel);
     let mut kurtogram = None;
     let (name, band) = match config.band {
@@ -253,12 +251,26 @@ fn run_paths(
             ("M3 kurtogram band", band)
         }
     };
-    let kind = if whitened.is_some() {
-        PathSignal::Prewhitened
-    } else {
-        PathSignal::Raw
+    // M1 the raw signal's broad band, M2 the pre-whitened one's, M3 the chosen band of
+    // the pre-whitened signal (of the raw one without pre-whitening)
+    let paths = match &whitened {
+        Some(w) => {
+            let mut paths = paths_of(PathSignal::Raw, accel, fs, &[("M1 raw", broad)])?;
+            paths.extend(paths_of(
+                PathSignal::Prewhitened,
+                w,
+                fs,
+                &[("M2 prewhitened", broad), (name, band)],
+            )?);
+            paths
+        }
+        None => paths_of(
+            PathSignal::Raw,
+            accel,
+            fs,
+            &[("M1 raw", broad), (name, band)],
+        )?,
     };
-    paths.push(path((name, kind), band_signal, fs, band)?);
     Ok((paths, kurtogram))
 }
 

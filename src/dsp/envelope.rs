@@ -85,34 +85,51 @@ pub fn envelope_spectrum(
     fs: f64,
     band_hz: (f64, f64),
 ) -> Result<Spectrum, DspError> {
+    let mut spectra = envelope_spectra(signal, fs, &[band_hz])?;
+    Ok(spectra.remove(0))
+}
+
+/// [`envelope_spectrum`] of each of `bands_hz` of one signal, its forward FFT computed
+/// once for all of them.
+pub fn envelope_spectra(
+    signal: &[f64],
+    fs: f64,
+    bands_hz: &[(f64, f64)],
+) -> Result<Vec<Spectrum>, DspError> {
     check_signal(signal, fs, 4)?;
     let n = signal.len();
-    let mask = BandMask::new(band_hz, fs, n)?;
-    let range = mask.bin_range(fs, n);
     let df = fs / n as f64;
-    let keep = (mask.support_hz() / df).floor() as usize + 1;
-    let m = fft::fast_len_at_least((2 * range.len() + 3).max(2 * keep));
-    if m >= n {
-        let env = squared_envelope(signal, fs, band_hz)?;
-        return spectrum_of_envelope(&env, fs, mask.support_hz());
+    let mut bins: Option<Vec<Complex64>> = None;
+    let mut spectra = Vec::with_capacity(bands_hz.len());
+    for &band_hz in bands_hz {
+        let mask = BandMask::new(band_hz, fs, n)?;
+        let range = mask.bin_range(fs, n);
+        let keep = (mask.support_hz() / df).floor() as usize + 1;
+        let m = fft::fast_len_at_least((2 * range.len() + 3).max(2 * keep));
+        if m >= n {
+            let env = squared_envelope(signal, fs, band_hz)?;
+            spectra.push(spectrum_of_envelope(&env, fs, mask.support_hz())?);
+            continue;
+        }
+        let bins = bins.get_or_insert_with(|| fft::rfft(signal));
+        let mut z = vec![Complex64::new(0.0, 0.0); m];
+        for (slot, k) in z.iter_mut().zip(range) {
+            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            let g = mask.gain(k as f64 * df) * if single { 1.0 } else { 2.0 };
+            *slot = bins[k] * g;
+        }
+        // unnormalised M-point inverse / n: the full-rate analytic signal at t = i n / M
+        fft::complex_inverse(m).process(&mut z);
+        let scale = 1.0 / (n as f64 * n as f64);
+        let env: Vec<f64> = z.iter().map(|c| c.norm_sqr() * scale).collect();
+        // M-point DFT = (M / n) x n-point DFT, and the Hann sum is M / 2 instead of n / 2:
+        // the amplitude scaling of spectrum_of_envelope holds unchanged, with step fs / n.
+        let mut spectrum = spectrum_of_envelope(&env, df * m as f64, mask.support_hz())?;
+        spectrum.step_hz = df;
+        spectrum.values.truncate(keep);
+        spectra.push(spectrum);
     }
-    let bins = fft::rfft(signal);
-    let mut z = vec![Complex64::new(0.0, 0.0); m];
-    for (slot, k) in z.iter_mut().zip(range) {
-        let single = k == 0 || (n % 2 == 0 && k == n / 2);
-        let g = mask.gain(k as f64 * df) * if single { 1.0 } else { 2.0 };
-        *slot = bins[k] * g;
-    }
-    // unnormalised M-point inverse / n: the full-rate analytic signal at t = i n / M
-    fft::complex_inverse(m).process(&mut z);
-    let scale = 1.0 / (n as f64 * n as f64);
-    let env: Vec<f64> = z.iter().map(|c| c.norm_sqr() * scale).collect();
-    // M-point DFT = (M / n) x n-point DFT, and the Hann sum is M / 2 instead of n / 2:
-    // the amplitude scaling of spectrum_of_envelope holds unchanged, with step fs / n.
-    let mut spectrum = spectrum_of_envelope(&env, df * m as f64, mask.support_hz())?;
-    spectrum.step_hz = df;
-    spectrum.values.truncate(keep);
-    Ok(spectrum)
+    Ok(spectra)
 }
 
 /// Amplitude spectrum (Hann, mean removed, amplitude-correct) of an envelope (or any

@@ -21,7 +21,8 @@ use thiserror::Error;
 
 pub use cepstrum::cepstral_prewhiten;
 pub use envelope::{
-    analytic_bandpass, analytic_signal, envelope_spectrum, spectrum_of_envelope, squared_envelope,
+    analytic_bandpass, analytic_signal, envelope_spectra, envelope_spectrum, spectrum_of_envelope,
+    squared_envelope,
 };
 pub use filter::{bandpass, BandMask};
 pub use floor::NormalizedSpectrum;

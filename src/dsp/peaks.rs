@@ -21,60 +21,80 @@ pub fn tone_amplitude(signal: &[f64], fs: f64, hz: f64) -> f64 {
     tone_amplitudes(signal, fs, &[hz])[0]
 }
 
-/// Lines read together by [`tone_amplitudes`]: independent phasor recurrences in one pass
-/// over the samples (the recurrence is latency-bound; several in flight fill the pipeline).
-const TONES_PER_PASS: usize = 8;
+/// Lines read together by [`tone_amplitudes`]: independent Goertzel resonators in one
+/// pass over the samples (each is latency-bound; several in flight fill the pipeline and
+/// the vector lanes).
+const TONES_PER_PASS: usize = 16;
 
-/// [`tone_amplitude`] at each of `hz`, in one pass over the samples per eight lines.
+/// [`tone_amplitude`] at each of `hz`, in one pass over the samples per sixteen lines.
 pub fn tone_amplitudes(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
     let n = signal.len();
     if n < 2 || fs.is_nan() || fs <= 0.0 {
         return vec![0.0; hz.len()];
     }
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+        return unsafe { tone_passes_avx2_fma(signal, fs, hz) };
+    }
+    tone_passes::<false>(signal, fs, hz)
+}
+
+/// [`tone_passes`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn tone_passes_avx2_fma(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
+    tone_passes::<true>(signal, fs, hz)
+}
+
+/// Every chunk of up to sixteen lines in one pass each; `FMA` fuses multiply-adds.
+#[inline(always)]
+fn tone_passes<const FMA: bool>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(hz.len());
     for chunk in hz.chunks(TONES_PER_PASS) {
         out.extend(match chunk.len() {
-            1 => tone_pass::<1>(signal, fs, chunk),
-            2 => tone_pass::<2>(signal, fs, chunk),
-            3 | 4 => tone_pass::<4>(signal, fs, chunk),
-            _ => tone_pass::<TONES_PER_PASS>(signal, fs, chunk),
+            1 => tone_pass::<1, FMA>(signal, fs, chunk),
+            2 => tone_pass::<2, FMA>(signal, fs, chunk),
+            3 | 4 => tone_pass::<4, FMA>(signal, fs, chunk),
+            5..=8 => tone_pass::<8, FMA>(signal, fs, chunk),
+            _ => tone_pass::<TONES_PER_PASS, FMA>(signal, fs, chunk),
         });
     }
     out
 }
 
-/// One pass: up to `K` lines. Rotates a phasor per line instead of calling sin/cos per
-/// sample, renormalised every 1024 samples.
-fn tone_pass<const K: usize>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
+/// One pass: up to `K` lines, each a Goertzel resonator fed the Hann-windowed samples,
+/// `s_i = w_i x_i + 2 cos(w) s_(i-1) - s_(i-2)`; `|s_(n-1) - e^(-jw) s_(n-2)|` is then the
+/// magnitude of the windowed DTFT at `w`, any `w` (not only a bin). Two operations per
+/// sample and line, against six for a rotating phasor. The window itself comes from one
+/// rotating phasor, renormalised every 1024 samples.
+#[inline(always)]
+fn tone_pass<const K: usize, const FMA: bool>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
     let n = signal.len();
-    let (mut ws, mut wc) = ([0.0_f64; K], [1.0_f64; K]);
+    let mut coeff = [0.0_f64; K];
     for (k, &f) in hz.iter().enumerate().take(K) {
-        (ws[k], wc[k]) = (-std::f64::consts::TAU * f / fs).sin_cos();
+        coeff[k] = 2.0 * (std::f64::consts::TAU * f / fs).cos();
     }
     let (hs, hc) = (std::f64::consts::TAU / n as f64).sin_cos();
-    let (mut pr, mut pi) = ([1.0_f64; K], [0.0_f64; K]); // e^{-j w_k i}
     let (mut hr, mut hi) = (1.0_f64, 0.0_f64); // e^{j 2 pi i / n}, for the window
-    let (mut re, mut im, mut gain) = ([0.0_f64; K], [0.0_f64; K], 0.0);
+    let (mut s1, mut s2, mut gain) = ([0.0_f64; K], [0.0_f64; K], 0.0);
     for (i, &x) in signal.iter().enumerate() {
         let w = 0.5 - 0.5 * hr;
         let wx = w * x;
         gain += w;
         for k in 0..K {
-            re[k] += wx * pr[k];
-            im[k] += wx * pi[k];
-            let npr = pr[k] * wc[k] - pi[k] * ws[k];
-            pi[k] = pr[k] * ws[k] + pi[k] * wc[k];
-            pr[k] = npr;
+            let s0 = if FMA {
+                coeff[k].mul_add(s1[k], wx - s2[k])
+            } else {
+                wx + coeff[k] * s1[k] - s2[k]
+            };
+            s2[k] = s1[k];
+            s1[k] = s0;
         }
         let nhr = hr * hc - hi * hs;
         hi = hr * hs + hi * hc;
         hr = nhr;
         if i % 1024 == 1023 {
-            for k in 0..K {
-                let m = (pr[k] * pr[k] + pi[k] * pi[k]).sqrt();
-                pr[k] /= m;
-                pi[k] /= m;
-            }
             let m = (hr * hr + hi * hi).sqrt();
             hr /= m;
             hi /= m;
@@ -82,18 +102,22 @@ fn tone_pass<const K: usize>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
     }
     (0..hz.len().min(K))
         .map(|k| {
+            let power = s1[k] * s1[k] + s2[k] * s2[k] - coeff[k] * s1[k] * s2[k];
             if gain <= 0.0 {
                 0.0
             } else {
-                2.0 * (re[k] * re[k] + im[k] * im[k]).sqrt() / gain
+                2.0 * power.max(0.0).sqrt() / gain
             }
         })
         .collect()
 }
 
+/// Points of the windowed DTFT read per narrowing pass of [`refine_peak`].
+const REFINE_POINTS: usize = 8;
+
 /// The strongest line in [low_hz, high_hz], read from the samples: the best FFT bin
-/// of the band (Hann, no padding), then a golden-section search of the windowed DTFT
-/// within one bin either side. Resolution: far below a bin for an isolated line.
+/// of the band (Hann, no padding), then a grid search of the windowed DTFT narrowing
+/// on the best point within one bin either side. Resolution: far below a bin for an isolated line.
 pub fn refine_peak(signal: &[f64], fs: f64, low_hz: f64, high_hz: f64) -> Result<Peak, DspError> {
     check_signal(signal, fs, 16)?;
     let (low_hz, high_hz) = fit_band((low_hz, high_hz), fs)?;
@@ -104,41 +128,34 @@ pub fn refine_peak(signal: &[f64], fs: f64, low_hz: f64, high_hz: f64) -> Result
         amplitude: -1.0,
     };
     let steps = (((high_hz - low_hz) / (0.5 * df)).ceil() as usize).max(1);
-    for k in 0..=steps {
-        let hz = low_hz + (high_hz - low_hz) * k as f64 / steps as f64;
-        let a = tone_amplitude(signal, fs, hz);
+    let scan: Vec<f64> = (0..=steps)
+        .map(|k| low_hz + (high_hz - low_hz) * k as f64 / steps as f64)
+        .collect();
+    for (&hz, a) in scan.iter().zip(tone_amplitudes(signal, fs, &scan)) {
         if a > best.amplitude {
             best = Peak { hz, amplitude: a };
         }
     }
+    // Then narrow one bin around it: eight points per pass (read together, about the
+    // cost of one), the interval shrunk to the two spacings around the best of them.
     let (mut a, mut b) = (
         (best.hz - 0.5 * df).max(low_hz),
         (best.hz + 0.5 * df).min(high_hz),
     );
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - ratio * (b - a);
-    let mut d = a + ratio * (b - a);
-    let (mut fc, mut fd) = (tone_amplitude(signal, fs, c), tone_amplitude(signal, fs, d));
+    let mut peak = best;
     while b - a > 1e-6 * df {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - ratio * (b - a);
-            fc = tone_amplitude(signal, fs, c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + ratio * (b - a);
-            fd = tone_amplitude(signal, fs, d);
-        }
+        let step = (b - a) / (REFINE_POINTS + 1) as f64;
+        let points: Vec<f64> = (1..=REFINE_POINTS).map(|k| a + step * k as f64).collect();
+        let amplitudes = tone_amplitudes(signal, fs, &points);
+        let j = (0..REFINE_POINTS)
+            .max_by(|&i, &k| amplitudes[i].total_cmp(&amplitudes[k]))
+            .unwrap_or(0);
+        peak = Peak {
+            hz: points[j],
+            amplitude: amplitudes[j],
+        };
+        (a, b) = (points[j] - step, points[j] + step);
     }
-    let hz = 0.5 * (a + b);
-    let peak = Peak {
-        hz,
-        amplitude: tone_amplitude(signal, fs, hz),
-    };
     Ok(if peak.amplitude >= best.amplitude {
         peak
     } else {
@@ -202,18 +219,56 @@ mod tests {
         assert!((tone_amplitude(&x, 5000.0, 68.437) - 2.5).abs() < 2e-3);
     }
 
+    /// The Hann-windowed DTFT magnitude by definition: a sine and cosine per sample.
+    fn direct_tone_amplitude(signal: &[f64], fs: f64, hz: f64) -> f64 {
+        let n = signal.len() as f64;
+        let (mut re, mut im, mut gain) = (0.0, 0.0, 0.0);
+        for (i, &x) in signal.iter().enumerate() {
+            let w = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n).cos();
+            let (s, c) = (std::f64::consts::TAU * hz * i as f64 / fs).sin_cos();
+            re += w * x * c;
+            im -= w * x * s;
+            gain += w;
+        }
+        2.0 * (re * re + im * im).sqrt() / gain
+    }
+
+    #[test]
+    fn goertzel_reads_the_windowed_dtft_from_near_dc_to_near_nyquist() {
+        // Long records and low frequencies are the hard case for a resonator (its poles
+        // near z = 1): 100 000 samples, lines down to 0.5 Hz at 25.6 kHz, read to 1e-8 (the
+        // error there is about 1e-9; a line a tenth of a bin off reads a few percent less).
+        let fs = 25_600.0;
+        let x: Vec<f64> = (0..100_000)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (0.73 * std::f64::consts::TAU * t).cos()
+                    + 0.2 * (std::f64::consts::TAU * 68.437 * t).sin()
+                    + 0.05 * (std::f64::consts::TAU * 12_700.3 * t).cos()
+                    + 1e-3 * ((i * 7919) % 101) as f64
+            })
+            .collect();
+        let hz = [0.5, 0.73, 3.0, 68.437, 68.9, 5000.1, 12_700.3, 12_799.0];
+        for (&f, a) in hz.iter().zip(tone_amplitudes(&x, fs, &hz)) {
+            let direct = direct_tone_amplitude(&x, fs, f);
+            let error = (a - direct).abs() / direct.max(1e-3);
+            eprintln!("{f} Hz: relative error {error:.1e}");
+            assert!(error <= 1e-8, "{f}: {a} vs {direct}");
+        }
+    }
+
     #[test]
     fn lines_read_together_equal_lines_read_one_by_one() {
         let fs = 25_600.0;
         let x: Vec<f64> = (0..25_600)
             .map(|i| {
                 let t = i as f64 / fs;
-                (1..=11)
+                (1..=17)
                     .map(|k| k as f64 * (std::f64::consts::TAU * 31.7 * k as f64 * t).cos())
                     .sum::<f64>()
             })
             .collect();
-        for count in [1, 2, 3, 5, 8, 11] {
+        for count in [1, 2, 3, 5, 8, 11, 16, 17] {
             let hz: Vec<f64> = (1..=count).map(|k| 31.7 * k as f64).collect();
             let together = tone_amplitudes(&x, fs, &hz);
             assert_eq!(together.len(), count);

@@ -91,12 +91,13 @@ pub fn resample_to_angle(
     }
     let kernel = kernel_table();
     let mut segment = 0;
-    let samples = (0..count)
+    let positions: Vec<f64> = (0..count)
         .map(|i| {
             let t = profile.time_at_increasing_angle(a0 + i as f64 / samples_per_rev, &mut segment);
-            interpolate(signal, (t - t0_s) * fs, &kernel)
+            (t - t0_s) * fs
         })
         .collect();
+    let samples = interpolate_all(signal, &positions, &kernel);
     Ok(AngleSamples {
         samples,
         samples_per_rev,
@@ -119,12 +120,38 @@ pub fn resampled_span_rev(len: usize, fs: f64, t0_s: f64, profile: &SpeedProfile
 /// Taps of the kernel: input samples base - HALF_TAPS + 1 ..= base + HALF_TAPS.
 const TAPS: usize = 2 * HALF_TAPS;
 
+/// [`interpolate`] at each of `positions` (fractional input indices). Runs the AVX2 + FMA
+/// build of the loop when the CPU has them (checked at run time).
+fn interpolate_all(signal: &[f64], positions: &[f64], table: &[f64]) -> Vec<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+        return unsafe { interpolate_all_avx2_fma(signal, positions, table) };
+    }
+    positions
+        .iter()
+        .map(|&x| interpolate::<false>(signal, x, table))
+        .collect()
+}
+
+/// [`interpolate_all`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn interpolate_all_avx2_fma(signal: &[f64], positions: &[f64], table: &[f64]) -> Vec<f64> {
+    positions
+        .iter()
+        .map(|&x| interpolate::<true>(signal, x, table))
+        .collect()
+}
+
 /// The band-limited value of `signal` at fractional index `x` (samples outside the
-/// block count as 0). The kernel is polyphase: row p holds the 32 tap weights at the
+/// block count as 0); `FMA` uses fused multiply-adds. The kernel is polyphase: row p holds the 32 tap weights at the
 /// fraction p / TABLE_STEPS, and the weights at `x`'s fraction are interpolated linearly
 /// between two rows (the same as interpolating the kernel between table points at each
 /// tap's distance), so the taps are two contiguous rows and one contiguous run of input.
-fn interpolate(signal: &[f64], x: f64, table: &[f64]) -> f64 {
+#[inline(always)]
+fn interpolate<const FMA: bool>(signal: &[f64], x: f64, table: &[f64]) -> f64 {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
     let base = x.floor();
     let phase = (x - base) * TABLE_STEPS as f64;
     let p = (phase as usize).min(TABLE_STEPS - 1);
@@ -144,7 +171,7 @@ fn interpolate(signal: &[f64], x: f64, table: &[f64]) -> f64 {
             .zip(r1.chunks_exact(4))
         {
             for l in 0..4 {
-                acc[l] += x[l] * (a[l] + u * (b[l] - a[l]));
+                acc[l] = madd(x[l], madd(u, b[l] - a[l], a[l]), acc[l]);
             }
         }
         return (acc[0] + acc[1]) + (acc[2] + acc[3]);
