@@ -172,6 +172,23 @@ mod tests {
     use crate::dsp::synthetic::{sum, tone, white_noise};
     use std::f64::consts::TAU;
 
+    #[test]
+    fn bands_of_one_signal_together_equal_one_call_per_band() {
+        let fs = 12_000.0;
+        let x = sum(&[
+            &am(12_000, fs, 3000.0, 87.0, 0.5),
+            &white_noise(12_000, 0.1, 5),
+        ]);
+        // a narrow band (reduced-rate path) and one wider than half the rate (full path)
+        let bands = [(2500.0, 3500.0), (400.0, 5900.0), (1000.0, 5000.0)];
+        let together = envelope_spectra(&x, fs, &bands).unwrap();
+        assert_eq!(together.len(), bands.len());
+        for (band, spectrum) in bands.iter().zip(&together) {
+            assert_eq!(spectrum, &envelope_spectrum(&x, fs, *band).unwrap());
+        }
+        assert!(envelope_spectra(&x, fs, &[(2500.0, 3500.0), (3000.0, 2000.0)]).is_err());
+    }
+
     fn am(n: usize, fs: f64, fc: f64, fm: f64, m: f64) -> Vec<f64> {
         (0..n)
             .map(|i| {

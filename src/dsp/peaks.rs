@@ -258,6 +258,19 @@ mod tests {
     }
 
     #[test]
+    fn the_portable_and_the_cpu_specific_builds_agree() {
+        let fs = 12_000.0;
+        let x: Vec<f64> = (0..12_000)
+            .map(|i| ((i * 7919) % 257) as f64 - 128.0)
+            .collect();
+        let hz: Vec<f64> = (1..=21).map(|k| 13.7 * k as f64).collect();
+        let portable = tone_passes::<false>(&x, fs, &hz);
+        for (a, b) in tone_amplitudes(&x, fs, &hz).iter().zip(&portable) {
+            assert!((a - b).abs() <= 1e-9 * b.max(1e-3), "{a} vs {b}");
+        }
+    }
+
+    #[test]
     fn lines_read_together_equal_lines_read_one_by_one() {
         let fs = 25_600.0;
         let x: Vec<f64> = (0..25_600)

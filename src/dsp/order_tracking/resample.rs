@@ -239,6 +239,23 @@ mod tests {
     use std::f64::consts::TAU;
 
     #[test]
+    fn the_portable_and_the_cpu_specific_builds_agree() {
+        let x: Vec<f64> = (0..4000)
+            .map(|i| ((i * 7919) % 257) as f64 - 128.0)
+            .collect();
+        let positions: Vec<f64> = (0..3000).map(|i| -20.0 + 1.3371 * i as f64).collect();
+        let table = kernel_table();
+        let fast = interpolate_all(&x, &positions, &table);
+        for (&at, &v) in positions.iter().zip(&fast) {
+            let portable = interpolate::<false>(&x, at, &table);
+            assert!(
+                (v - portable).abs() <= 1e-9 * portable.abs().max(1.0),
+                "{at}"
+            );
+        }
+    }
+
+    #[test]
     fn constant_speed_resampling_reproduces_a_tone() {
         // 25 Hz shaft, 3.7 x order tone; 100 samples per turn at 2.5 kHz input: equal rates
         let (fs, shaft) = (2500.0, 25.0);
