@@ -67,6 +67,14 @@ pub enum DspError {
     BadWidth(f64),
 }
 
+/// True when the CPU has AVX2 and FMA: the one check behind every hot loop's
+/// CPU-specific build (the kurtogram filter bank, the resampler, the line reader), each
+/// `#[target_feature(enable = "avx2,fma")]` and unsafe to call without it.
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn has_avx2_fma() -> bool {
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+}
+
 /// Checks a frequency band: finite, 0 <= low < high <= Nyquist.
 pub fn check_band(band_hz: (f64, f64), fs: f64) -> Result<(), DspError> {
     let (low_hz, high_hz) = band_hz;

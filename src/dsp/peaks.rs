@@ -33,8 +33,8 @@ pub fn tone_amplitudes(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
         return vec![0.0; hz.len()];
     }
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+    if crate::dsp::has_avx2_fma() {
+        // SAFETY: the CPU has AVX2 and FMA, checked just above.
         return unsafe { tone_passes_avx2_fma(signal, fs, hz) };
     }
     tone_passes::<false>(signal, fs, hz)
@@ -116,8 +116,9 @@ fn tone_pass<const K: usize, const FMA: bool>(signal: &[f64], fs: f64, hz: &[f64
 const REFINE_POINTS: usize = 8;
 
 /// The strongest line in [low_hz, high_hz], read from the samples: the best FFT bin
-/// of the band (Hann, no padding), then a grid search of the windowed DTFT narrowing
-/// on the best point within one bin either side. Resolution: far below a bin for an isolated line.
+/// of the band (Hann, no padding), then a grid search of the windowed DTFT narrowing on
+/// the best point within one bin either side. Resolution: far below a bin for an
+/// isolated line.
 pub fn refine_peak(signal: &[f64], fs: f64, low_hz: f64, high_hz: f64) -> Result<Peak, DspError> {
     check_signal(signal, fs, 16)?;
     let (low_hz, high_hz) = fit_band((low_hz, high_hz), fs)?;
@@ -260,9 +261,7 @@ mod tests {
     #[test]
     fn the_portable_and_the_cpu_specific_builds_agree() {
         let fs = 12_000.0;
-        let x: Vec<f64> = (0..12_000)
-            .map(|i| ((i * 7919) % 257) as f64 - 128.0)
-            .collect();
+        let x = crate::dsp::synthetic::white_noise(12_000, 1.0, 12);
         let hz: Vec<f64> = (1..=21).map(|k| 13.7 * k as f64).collect();
         let portable = tone_passes::<false>(&x, fs, &hz);
         for (a, b) in tone_amplitudes(&x, fs, &hz).iter().zip(&portable) {

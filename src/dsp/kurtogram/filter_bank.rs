@@ -119,8 +119,8 @@ impl Polyphase {
     /// AVX2 + FMA build of the loop when the CPU has them (checked at run time).
     pub(super) fn filter(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+        if crate::dsp::has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
             unsafe { self.filter_avx2_fma(taps, y_re, y_im) };
             return;
         }

@@ -124,8 +124,8 @@ const TAPS: usize = 2 * HALF_TAPS;
 /// build of the loop when the CPU has them (checked at run time).
 fn interpolate_all(signal: &[f64], positions: &[f64], table: &[f64]) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+    if crate::dsp::has_avx2_fma() {
+        // SAFETY: the CPU has AVX2 and FMA, checked just above.
         return unsafe { interpolate_all_avx2_fma(signal, positions, table) };
     }
     positions
@@ -145,9 +145,9 @@ unsafe fn interpolate_all_avx2_fma(signal: &[f64], positions: &[f64], table: &[f
 }
 
 /// The band-limited value of `signal` at fractional index `x` (samples outside the
-/// block count as 0); `FMA` uses fused multiply-adds. The kernel is polyphase: row p holds the 32 tap weights at the
-/// fraction p / TABLE_STEPS, and the weights at `x`'s fraction are interpolated linearly
-/// between two rows (the same as interpolating the kernel between table points at each
+/// block count as 0); `FMA` uses fused multiply-adds. The kernel is polyphase: row p
+/// holds the 32 tap weights at the fraction p / TABLE_STEPS, and the weights at `x`'s
+/// fraction are interpolated linearly between two rows (the same as interpolating the kernel between table points at each
 /// tap's distance), so the taps are two contiguous rows and one contiguous run of input.
 #[inline(always)]
 fn interpolate<const FMA: bool>(signal: &[f64], x: f64, table: &[f64]) -> f64 {
@@ -240,9 +240,7 @@ mod tests {
 
     #[test]
     fn the_portable_and_the_cpu_specific_builds_agree() {
-        let x: Vec<f64> = (0..4000)
-            .map(|i| ((i * 7919) % 257) as f64 - 128.0)
-            .collect();
+        let x = crate::dsp::synthetic::white_noise(4000, 1.0, 11);
         let positions: Vec<f64> = (0..3000).map(|i| -20.0 + 1.3371 * i as f64).collect();
         let table = kernel_table();
         let fast = interpolate_all(&x, &positions, &table);
