@@ -141,6 +141,7 @@ fn wait_for(seen: &Seen, hops: u64, limit: Duration) {
 /// staggered by `hop_stagger(k)`, so the count is the windows' own, batch by batch.
 fn expected_hops(
     settings: &MonitorSettings,
+    window_s: f64,
     channels: usize,
     threads: usize,
     signal: &Signal,
@@ -149,7 +150,7 @@ fn expected_hops(
     (0..channels)
         .map(|c| {
             let mut window = RollingWindow::new(WindowConfig {
-                window_s: settings.window_s,
+                window_s,
                 hop_s: settings.hop_s,
                 first_hop_delay: hop_stagger(c / threads.max(1)),
                 ..WindowConfig::default()
@@ -201,6 +202,7 @@ fn main() -> anyhow::Result<()> {
         ..MonitorSettings::default()
     };
     let settings = &base;
+    let window_s = settings.analysis_window_s(&bearing);
     let cache = ExpectationCache::start();
     // let the model prediction for this bin land first (it is off the receive path anyway)
     while cache
@@ -217,7 +219,7 @@ fn main() -> anyhow::Result<()> {
     }
     println!(
         "monitor bench: 25.6 kHz channels, {signal_s:.1} s of signal, window {} s, hop {} s, {} cores",
-        settings.window_s,
+        window_s,
         settings.hop_s,
         bearing_monitor::ros::runtime::cores()
     );
@@ -245,7 +247,7 @@ fn main() -> anyhow::Result<()> {
                 p.dispatch_blocking(Input::Vibration(signal.message(c, i), Instant::now()));
             }
         }
-        let expected = expected_hops(&settings, tp_channels, t, &signal);
+        let expected = expected_hops(&settings, window_s, tp_channels, t, &signal);
         wait_for(&s, expected, Duration::from_secs(600));
         let busy_s = started.elapsed().as_secs_f64();
         println!(
@@ -279,7 +281,7 @@ fn main() -> anyhow::Result<()> {
             s.handed_ns[c][i].store(s.origin.elapsed().as_nanos() as u64, Ordering::Relaxed);
             p.dispatch_blocking(Input::Vibration(signal.message(c, i), Instant::now()));
         }
-        let expected = expected_hops(&settings, channels, t, &signal);
+        let expected = expected_hops(&settings, window_s, channels, t, &signal);
         wait_for(&s, expected, Duration::from_secs(30));
         let late_s = wall0.elapsed().as_secs_f64() - signal_s - settings.hop_s;
         let mut l = s.latencies_ms.lock().map(|l| l.clone()).unwrap_or_default();

@@ -11,7 +11,11 @@
     # bearing_geometry: the bearing given in full, replacing the catalog geometry of `bearing`:
     #   [balls, ball_diameter_m, pitch_diameter_m, contact_angle_deg], e.g. [9, 7.94e-3, 39.04e-3, 0.0].
     #   Default (not set): the catalog geometry. (An empty YAML list has no ROS type, so leave it out.)
-    window_s: 1.0                   # analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
+    window_s: 1.0                   # shortest analysis window [s], 0 < x <= 60 (>= 2048 samples needed)
+    window_max_s: 2.0               # longest analysis window [s], 0 < x <= 60: window_s is lengthened (to whole hops,
+                                    # at most this) until BPFO and BPFI each lie 3 bins from the nearest shaft harmonic
+                                    # at nominal_rpm (else 1800 r/min); SKF-6203: 0.053 f_r from them -> 2 s; SKF-6205,
+                                    # MFPT, DFM-85 keep window_s; window_max_s <= window_s: always window_s
     hop_s: 0.5                      # time between analyses [s], 0 < x <= 60
     #   The k-th channel of an analysis thread has its first hop (after a start or a gap)
     #   delayed by frac(k x 0.618) of a hop, so that channels fed by one clock do not all

@@ -149,8 +149,15 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
             errors.push(worst);
             off_hops += off.len();
             hops += estimated.reports.len();
-            // the estimate starts after 2 s: two hops fewer
-            if off.len() > 3 || estimated.reports.len() + 2 != measured.reports.len() {
+            // the estimate starts after 2 s of data: the file speed's hops that end
+            // sooner (two with 1 s windows, none with the 6203's 2 s) have no estimate
+            let start_s = 1_700_000_000.0;
+            let early = measured
+                .reports
+                .iter()
+                .filter(|m| m.header.stamp.to_seconds() - start_s < 2.0 - 1e-3)
+                .count();
+            if off.len() > 3 || estimated.reports.len() + early != measured.reports.len() {
                 speed_failures.push(format!(
                     "{}: worst {:.3} %, {} of {} hops",
                     entry.path,

@@ -173,15 +173,14 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
         }
     }
     // Floors, not targets (docs/diagnosis-evaluation.md, "The monitor's verdict"):
-    // measured 7 of 62 records where the accumulated verdict (1 s windows averaged) and
-    // the whole-record diagnosis part, all fan-end (6203): ball records where the
-    // monitor finds the ball (288, 289; the whole record says none) or turns inner race
-    // (283, 291, 292), OR007@12 3 HP turning inner race, OR007@3 2 HP never outer race.
-    // Of these and the rest, 5 name a wrong family (inner race on ball 283/291/292,
-    // OR007@12 3 HP, OR007@3 1 HP) on some hop. (With a whole kurtogram per hop instead
-    // of one of the hop's new samples: 9 disagreed, 5 named a wrong family.) The goal is
-    // 0 of each; a change that makes more records disagree, or more name a wrong family,
-    // fails here.
+    // measured 2 of 62 records where the accumulated verdict and the whole-record
+    // diagnosis part, both fan-end OR007@3 (6203, 2 s windows): 1 HP (299), where the
+    // monitor names outer race (the truth) from the second pass on and diagnose says
+    // none, and 2 HP (300), where diagnose names outer race on 2 of 3 paths at
+    // confidence 0.41 and the monitor's pre-whitened paths stay ambiguous. None names a
+    // wrong family on any hop. (Session 10, 1 s windows on every bearing: 7 disagreed,
+    // 5 named a wrong family.) A change that makes more records disagree, or any name a
+    // wrong family, fails here.
     eprintln!(
         "{} of {} records disagree:\n{}\n{} name a wrong family on some hop:\n{}",
         failures.len(),
@@ -191,14 +190,14 @@ fn the_accumulated_verdict_equals_diagnose_by_the_end_and_holds_when_played_agai
         wrong_family.join("\n")
     );
     assert!(
-        failures.len() <= 7,
+        failures.len() <= 2,
         "{} of {} records:\n{}",
         failures.len(),
         all.len(),
         failures.join("\n")
     );
     assert!(
-        wrong_family.len() <= 5,
+        wrong_family.is_empty(),
         "{} records name a wrong family:\n{}",
         wrong_family.len(),
         wrong_family.join("\n")

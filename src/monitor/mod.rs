@@ -7,6 +7,7 @@ pub mod inputs;
 pub mod problems;
 pub mod speed_track;
 pub mod window;
+pub mod window_length;
 
 pub use alarm::{Hysteresis, Latch};
 pub use checks::{
@@ -20,3 +21,4 @@ pub use inputs::{
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
 pub use speed_track::{NoProfile, SpeedTrack};
 pub use window::{hop_stagger, BatchRejected, Continuity, RollingWindow, WindowConfig};
+pub use window_length::{analysis_window_s, WindowLimits};

@@ -12,7 +12,8 @@ mod tests;
 
 pub use classify::{classify_path, strength, PathVerdict, STRENGTH_SCALE};
 pub use paths::{
-    combine_paths, PathSignal, PathSummary, RAW_ALONE_CONFIDENCE, SINGLE_PATH_CONFIDENCE,
+    combine_paths, PathSignal, PathSummary, MIN_LEAN_SCORE, RAW_ALONE_CONFIDENCE,
+    SINGLE_PATH_CONFIDENCE,
 };
 
 /// The classification.

@@ -35,7 +35,16 @@ pub struct PathSummary {
     pub scores: Vec<(FaultFamily, f64)>,
 }
 
-/// The family with the largest score summed over the pre-whitened paths, if any scores.
+/// Least summed score of the pre-whitened paths for them to lean to a family: one
+/// harmonic at its threshold scores 1 ([`crate::diagnosis::search::line_evidence`]); a
+/// lone sideband's half-weight scrap does not point anywhere (measured: on fan-end
+/// OR007@3 1 HP, the monitor's first 2 s had a raw inner-race comb and a 0.26 inner-race
+/// scrap at the slip range's edge after pre-whitening, and named inner race; with the
+/// whole record, the pre-whitened paths lean to outer race).
+pub const MIN_LEAN_SCORE: f64 = 1.0;
+
+/// The family with the largest score summed over the pre-whitened paths, if one
+/// scores at least [`MIN_LEAN_SCORE`].
 fn whitened_leader(paths: &[PathSummary]) -> Option<Fault> {
     FaultFamily::ALL
         .iter()
@@ -49,7 +58,7 @@ fn whitened_leader(paths: &[PathSummary]) -> Option<Fault> {
                 .sum();
             (f, total)
         })
-        .filter(|(_, total)| *total > 0.0)
+        .filter(|(_, total)| *total >= MIN_LEAN_SCORE)
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(f, _)| f.into())
 }

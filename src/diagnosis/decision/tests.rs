@@ -34,6 +34,9 @@ fn the_raw_path_alone_names_a_fault_only_when_the_whitened_paths_point_at_it() {
     let (f, _, reason) = combine_paths(&p);
     assert_eq!(f, NoFault);
     assert!(reason.contains("only before pre-whitening"), "{reason}");
+    // A scrap of a score after pre-whitening does not lean anywhere.
+    p[1].scores[0].1 = 0.9 * MIN_LEAN_SCORE;
+    assert_eq!(combine_paths(&p).0, NoFault);
     // Below detection, the whitened paths lean to the same family: kept.
     p[1].scores[0].1 = 1.0;
     assert_eq!(combine_paths(&p).0, InnerRace);

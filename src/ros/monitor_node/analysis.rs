@@ -49,9 +49,9 @@ const ROLLING_ELEMENT_EXTRA_SLIP: f64 = 0.01;
 /// the vibration is `speed_input: estimate`. The kurtogram reads the samples new since
 /// the previous hop (measured: with a whole kurtogram per 1 s window, the slowest hops
 /// of the monitor bench were the kurtogram's, a third of a hop's cost).
-fn monitor_config(settings: &MonitorSettings) -> AnalysisConfig {
+fn monitor_config(settings: &MonitorSettings, window_s: f64) -> AnalysisConfig {
     AnalysisConfig {
-        kurtogram_newest_fraction: (settings.hop_s / settings.window_s).clamp(0.05, 1.0),
+        kurtogram_newest_fraction: (settings.hop_s / window_s).clamp(0.05, 1.0),
         slip_min: 1.0 - MONITOR_SLIP,
         slip_max: 1.0 + MONITOR_SLIP,
         rolling_element_extra_slip: ROLLING_ELEMENT_EXTRA_SLIP,
@@ -100,6 +100,8 @@ pub struct HopOutput {
 pub struct Channel {
     /// The sensor frame (hardware_id in /diagnostics).
     pub frame_id: String,
+    /// Its analysis window [s] ([`MonitorSettings::analysis_window_s`]).
+    pub window_s: f64,
     window: RollingWindow,
     evidence: Evidence,
     fault_alarm: Latch<Fault>,
@@ -128,13 +130,19 @@ pub struct Channel {
 pub const PROBLEM_HOLD_S: f64 = 10.0;
 
 impl Channel {
-    /// A new channel with `window_s` / `hop_s` windows whose first hop waits
+    /// A new channel with `window_s` windows every `hop_s` whose first hop waits
     /// `first_hop_delay` of a hop more than the window fill (see [`crate::monitor::hop_stagger`]).
-    pub fn new(frame_id: &str, s: &MonitorSettings, first_hop_delay: f64) -> Channel {
+    pub fn new(
+        frame_id: &str,
+        s: &MonitorSettings,
+        window_s: f64,
+        first_hop_delay: f64,
+    ) -> Channel {
         Channel {
             frame_id: frame_id.to_string(),
+            window_s,
             window: RollingWindow::new(WindowConfig {
-                window_s: s.window_s,
+                window_s,
                 hop_s: s.hop_s,
                 first_hop_delay,
                 ..WindowConfig::default()
@@ -212,7 +220,7 @@ impl Channel {
             None
         };
         let expectation = prediction.as_ref().map(|p| &p.expectation);
-        let config = monitor_config(settings);
+        let config = monitor_config(settings, self.window_s);
         let unit = Unit::MetersPerSecondSquared;
         let spectra_of_block =
             match diagnosis::block_spectra(&block, fs, unit, shaft_hz, bearing, &config) {
@@ -234,7 +242,7 @@ impl Channel {
             end_s,
             shaft_hz,
             settings.load_n,
-            settings.window_s,
+            self.window_s,
             &spectra_of_block.paths,
         );
         if let Some(r) = restart.filter(|r| *r != Restart::Started) {

@@ -74,6 +74,7 @@ impl Channel {
                 format!("{:.3}", r.map_or(0.0, |r| r.bpfi_hz)),
             )
             .with_value("model_prediction", r.is_some_and(|r| r.model_used))
+            .with_value("window_s", format!("{:.2}", self.window_s))
             .with_value(
                 "evidence_averages",
                 format!("{:.1}", r.map_or(0.0, |r| r.averages)),

@@ -83,21 +83,22 @@ impl MonitorCore {
         if *current == self.applied {
             return;
         }
-        let evidence_changed = current.evidence() != self.applied.evidence();
-        if current.window_s != self.applied.window_s
-            || current.hop_s != self.applied.hop_s
-            || evidence_changed
-        {
-            for (k, c) in self.channels.values_mut().enumerate() {
-                *c = Channel::new(&c.frame_id, current, hop_stagger(k));
-            }
-        }
         if current.bearing != self.applied.bearing
             || current.bearing_geometry != self.applied.bearing_geometry
         {
             match resolve_bearing(&current.bearing, &current.bearing_geometry) {
                 Ok(b) => self.bearing = b,
                 Err(e) => eprintln!("warning: bearing not changed: {e}"),
+            }
+        }
+        let window_s = current.analysis_window_s(&self.bearing);
+        let window_changed = self.channels.values().any(|c| c.window_s != window_s);
+        if window_changed
+            || current.hop_s != self.applied.hop_s
+            || current.evidence() != self.applied.evidence()
+        {
+            for (k, c) in self.channels.values_mut().enumerate() {
+                *c = Channel::new(&c.frame_id, current, window_s, hop_stagger(k));
             }
         }
         self.applied = current.clone();
@@ -231,10 +232,11 @@ impl MonitorCore {
         // channels fed by one clock would all hop on the same batch: the k-th new channel's
         // hops are staggered by hop_stagger(k) of a hop
         let first_hop_delay = hop_stagger(self.channels.len());
+        let window_s = settings.analysis_window_s(&self.bearing);
         let channel = self
             .channels
             .entry(frame.to_string())
-            .or_insert_with(|| Channel::new(frame, settings, first_hop_delay));
+            .or_insert_with(|| Channel::new(frame, settings, window_s, first_hop_delay));
         let batch = match checked {
             Ok(batch) => batch,
             Err(problem) => {
@@ -284,7 +286,8 @@ impl MonitorCore {
             .map(|c| c.status(&name, stale, &self.quality, now_s))
             .collect();
         if status.is_empty() {
-            let placeholder = Channel::new("", &self.applied, 0.0);
+            let window_s = self.applied.analysis_window_s(&self.bearing);
+            let placeholder = Channel::new("", &self.applied, window_s, 0.0);
             status.push(placeholder.status(&name, stale, &self.quality, now_s));
         }
         DiagnosticArray::new(Header::new(stamp, ""), status)
@@ -351,5 +354,48 @@ mod tests {
         assert!(stale.status[0]
             .message
             .contains("no vibration and no shaft speed"));
+    }
+
+    /// The window of a channel follows its bearing: 1 s on the SKF-6205, 2 s on the
+    /// SKF-6203 (its race lines 0.053 f_r from the shaft harmonics), and /diagnostics
+    /// says which; a bearing change resizes the channels' windows.
+    #[test]
+    fn a_bearing_with_race_lines_near_shaft_harmonics_gets_a_longer_window() {
+        let settings = MonitorSettings {
+            use_model: false,
+            bearing: "SKF-6203".into(),
+            ..MonitorSettings::default()
+        };
+        let mut core = MonitorCore::new(settings.clone(), ExpectationCache::blocking()).unwrap();
+        let (fs, n) = (12_000.0, 1_000);
+        let speed = ShaftSpeed {
+            header: Header::default(),
+            rpm: 1797.0,
+        };
+        let mut ends = Vec::new();
+        for k in 0..36 {
+            let now_s = 100.0 + k as f64 / 12.0;
+            core.on_shaft_speed(&speed, now_s);
+            if let Some(out) = core.on_vibration(&batch(k, n, fs), now_s, None) {
+                ends.push(out.severity.header.stamp.to_seconds());
+            }
+        }
+        // 3 s of data, 2 s window, 0.5 s hop: hops ending at 2.0, 2.5 and 3.0 s
+        assert_eq!(ends.len(), 3, "{ends:?}");
+        assert!((ends[0] - 2.0).abs() < 1e-3, "{ends:?}");
+        let window = |core: &MonitorCore| {
+            let d = core.diagnostics("m", Time::default(), 103.0);
+            d.status[0]
+                .values
+                .iter()
+                .find(|kv| kv.key == "window_s")
+                .map(|kv| kv.value.clone())
+        };
+        assert_eq!(window(&core).as_deref(), Some("2.00"));
+        core.apply_settings(&MonitorSettings {
+            bearing: "SKF-6205".into(),
+            ..settings
+        });
+        assert_eq!(window(&core).as_deref(), Some("1.00"));
     }
 }

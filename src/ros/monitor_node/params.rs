@@ -21,6 +21,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("bearing", Str("SKF-6205".into())),
         ("bearing_geometry", ParameterValue::DoubleArray(Vec::new())),
         ("window_s", Double(1.0)),
+        ("window_max_s", Double(2.0)),
         ("hop_s", Double(0.5)),
         ("reliable", Boolean(false)),
         ("vibration_input", Str("vibration_batch".into())),
@@ -64,6 +65,7 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
             resolve_bearing("SKF-6205", g).map(|_| ())
         }
         ("window_s", Double(v)) => positive(name, *v, 60.0),
+        ("window_max_s", Double(v)) => positive(name, *v, 60.0),
         ("hop_s", Double(v)) => positive(name, *v, 60.0),
         ("load_n", Double(v)) => positive(name, *v, 1e6),
         ("model_speed_bin_rpm", Double(v)) => positive(name, *v, 1e4),
@@ -168,8 +170,10 @@ pub struct MonitorSettings {
     pub bearing: String,
     /// Geometry override (see [`resolve_bearing`]).
     pub bearing_geometry: Vec<f64>,
-    /// Analysis window [s].
+    /// Shortest analysis window [s] (see [`MonitorSettings::analysis_window_s`]).
     pub window_s: f64,
+    /// Longest analysis window [s].
+    pub window_max_s: f64,
     /// Time between analyses [s].
     pub hop_s: f64,
     /// Reliable instead of sensor-data QoS on the inputs (start-up only).
@@ -241,6 +245,7 @@ impl Default for MonitorSettings {
             bearing: String::new(),
             bearing_geometry: Vec::new(),
             window_s: 1.0,
+            window_max_s: 2.0,
             hop_s: 0.5,
             reliable: false,
             vibration_input: String::new(),
@@ -281,6 +286,26 @@ impl Default for MonitorSettings {
 }
 
 impl MonitorSettings {
+    /// The analysis window for `bearing` [s]: `window_s`, lengthened (to whole hops, at
+    /// most `window_max_s`) where its race lines lie close to shaft harmonics, at the
+    /// nominal speed (else [`crate::monitor::window_length::REFERENCE_RPM`]).
+    pub fn analysis_window_s(&self, bearing: &Bearing) -> f64 {
+        let rpm = if self.nominal_rpm > 0.0 {
+            self.nominal_rpm
+        } else {
+            crate::monitor::window_length::REFERENCE_RPM
+        };
+        crate::monitor::analysis_window_s(
+            bearing,
+            rpm,
+            crate::monitor::WindowLimits {
+                shortest_s: self.window_s,
+                longest_s: self.window_max_s,
+                hop_s: self.hop_s,
+            },
+        )
+    }
+
     /// The evidence accumulation settings.
     pub fn evidence(&self) -> crate::diagnosis::evidence::EvidenceConfig {
         crate::diagnosis::evidence::EvidenceConfig {
@@ -308,6 +333,7 @@ impl NodeSettings for MonitorSettings {
                 self.bearing_geometry.clone_from(g)
             }
             ("window_s", Double(v)) => self.window_s = *v,
+            ("window_max_s", Double(v)) => self.window_max_s = *v,
             ("hop_s", Double(v)) => self.hop_s = *v,
             ("reliable", Boolean(b)) => self.reliable = *b,
             ("vibration_input", Str(s)) => self.vibration_input.clone_from(s),

@@ -28,6 +28,7 @@ fn every_parameter_with_an_invalid_value_has_a_refusal() {
         ("bearing", Str("NOPE-1".into())),
         ("bearing_geometry", DoubleArray(vec![9.0])),
         ("window_s", d(0.0)),
+        ("window_max_s", d(61.0)),
         ("hop_s", d(-1.0)),
         ("vibration_input", Str("can_bus".into())),
         ("imu_axis", Str("w".into())),
