@@ -1,6 +1,6 @@
 //! A load and fault generator for the monitor (the `bearing_loadgen` executable): publishes
-//! a cheap synthetic inner-race signal (impulses at BPFI ringing a 3 kHz resonance, plus
-//! noise) on `channels` vibration channels and a shaft speed, paced at `speedup` x real
+//! a cheap synthetic inner-race signal (impulses at BPFI with 0.5 % jitter ringing a 3 kHz
+//! resonance, plus noise) on `channels` vibration channels and a shaft speed, paced at `speedup` x real
 //! time, and on request spoils every n-th batch or speed sample in one of the ways a
 //! broken sensor or a hostile peer would. Used by the soak script and the fault tests.
 
@@ -101,11 +101,18 @@ fn synthetic_second(fs: f64, rpm: f64, fault: SignalFault, seed: u64) -> Vec<f32
         SignalFault::InnerRace => bpfi_hz,
         SignalFault::None => 0.0,
     };
-    let ring = if rate_hz > 0.0 {
-        synthetic::impulse_train_resonance(n, fs, rate_hz, 3000.0, 0.05, 20.0)
-    } else {
-        vec![0.0; n]
-    };
+    // the impulses jitter as a real bearing's rolling elements slip (0.5 % of a period):
+    // a strictly periodic train is a comb of discrete tones, which the pre-whitened
+    // paths rightly remove as not impacts
+    let ring = synthetic::ImpulseTrain {
+        rate_hz,
+        resonance_hz: 3000.0,
+        damping: 0.05,
+        amplitude: 20.0,
+        jitter: 0.005,
+        seed: seed.wrapping_add(1),
+    }
+    .samples(n, fs);
     let noise = synthetic::white_noise(n, 2.0, seed);
     synthetic::sum(&[&ring, &noise])
         .into_iter()
