@@ -17,6 +17,8 @@
 //! the defaults (constant speed: no order tracking), `orders` every hop resampled to
 //! constant shaft angle (`order_tracking: always`), `estimate` the speed also estimated
 //! from the vibration on every hop (`nominal_rpm: 1800`), `orders+estimate` both.
+//! BENCH_BEARING (default the simulator's, SKF-6205) is the simulated and monitored
+//! bearing: SKF-6203 shows the cost of its longer window (2 s, `monitor::window_length`).
 //!
 //! Run: `cargo bench --bench monitor_hops` or launch-scripts/bench-monitor.sh.
 
@@ -177,9 +179,11 @@ fn main() -> anyhow::Result<()> {
         .split(',')
         .map(|m| m.trim().to_string())
         .collect();
+    let defaults = SimSettings::default();
     let sim_settings = SimSettings {
         defect_um: 5.0,
-        ..SimSettings::default()
+        bearing: env("BENCH_BEARING", defaults.bearing.clone()),
+        ..defaults
     };
     let bearing = Catalog::builtin().get(&sim_settings.bearing)?.clone();
     let mut sim = Simulation::new(&bearing, &model_config(&sim_settings))?;
@@ -199,6 +203,7 @@ fn main() -> anyhow::Result<()> {
     let signal_s = (n_batches * batch) as f64 / fs;
     let base = MonitorSettings {
         max_channels: channels.max(1),
+        bearing: sim_settings.bearing.clone(),
         ..MonitorSettings::default()
     };
     let settings = &base;
