@@ -232,11 +232,11 @@ impl MonitorCore {
         // channels fed by one clock would all hop on the same batch: the k-th new channel's
         // hops are staggered by hop_stagger(k) of a hop
         let first_hop_delay = hop_stagger(self.channels.len());
-        let window_s = settings.analysis_window_s(&self.bearing);
-        let channel = self
-            .channels
-            .entry(frame.to_string())
-            .or_insert_with(|| Channel::new(frame, settings, window_s, first_hop_delay));
+        let bearing = &self.bearing;
+        let channel = self.channels.entry(frame.to_string()).or_insert_with(|| {
+            let window_s = settings.analysis_window_s(bearing);
+            Channel::new(frame, settings, window_s, first_hop_delay)
+        });
         let batch = match checked {
             Ok(batch) => batch,
             Err(problem) => {
