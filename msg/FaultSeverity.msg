@@ -56,7 +56,9 @@ float64 severity_index
 uint8 level
 
 # Equivalent defect size: the defect amplitude Ra of the model's inner-race waviness
-# that reproduces the measured line amplitudes [um]; 0 when no fault is found.
+# that reproduces the measured line amplitudes [um], from the same diagnosis as `fault`
+# (the long block's once it names a fault, as `bearing diagnose` computes it on the same
+# samples); NaN when not known (no fault found, or no estimate for this verdict).
 # Absolute only when `calibrated` is true, otherwise relative.
 float64 equivalent_defect_um
 

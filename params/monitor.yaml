@@ -62,6 +62,14 @@
     evidence_time_s: 30.0           # forgetting time of the evidence accumulated over hops (envelope spectra in shaft orders) [s], 0..3600; 0 = each window alone
     evidence_speed_jump: 0.03       # relative speed change between hops that restarts the evidence, 0 < x <= 0.1
     evidence_load_jump: 0.2         # relative load_n change that restarts the evidence, 0 < x <= 10
+    long_block_s: 10.0              # the long block [s], 0 (none) ..= 60: a channel's newest samples of one steady speed,
+                                    # diagnosed as `bearing diagnose` diagnoses a record (same call, same settings);
+                                    # once a diagnosis of the current block is in, the alarm follows its verdict and
+                                    # severity (before: the evidence's). First at 2 x window_s, again each time the
+                                    # block doubled, then every long_block_interval_s; restarted by a gap, a speed
+                                    # change over order_tracking_speed_change, an evidence restart or a hop in orders.
+                                    # Memory: 8 bytes x rate x long_block_s per channel (2 MB at 25.6 kHz).
+    long_block_interval_s: 5.0      # new samples between two diagnoses of a full long block [s], 0 < x <= 600
     alarm_raise_hops: 3             # consecutive hops before a fault (or a higher level) is raised, 1..1000
     alarm_clear_hops: 6             # consecutive hops before a fault is cleared (or a level lowered), 1..1000
     warn_defect_um: 5.0             # defect size [um] of the model's expected lines when no equivalent defect is estimated, 0 < x <= 1e4

@@ -40,7 +40,7 @@ fn the_dev_set_scoreboard_holds_its_floors() {
     }
     let all = &board.all;
     assert_eq!(
-        all.fault_records, 61,
+        all.fault_records, 70,
         "labelled fault records in the dev set"
     );
     assert_eq!(
@@ -53,9 +53,11 @@ fn the_dev_set_scoreboard_holds_its_floors() {
         all.healthy_none, all.healthy_checks,
         "healthy checks not `none`"
     );
-    at_least("all right", all.right, 42);
-    at_least("inner race right", recall(all, Fault::InnerRace).0, 20);
-    at_least("outer race right", recall(all, Fault::OuterRace).0, 22);
+    // measured (session 12, 70 records: the 0 HP drive-end fault records added): right 48,
+    // IR 21/21, OR 27/34, ball 0/15
+    at_least("all right", all.right, 48);
+    at_least("inner race right", recall(all, Fault::InnerRace).0, 21);
+    at_least("outer race right", recall(all, Fault::OuterRace).0, 27);
     let part = |p: Part| {
         &board
             .parts
@@ -66,7 +68,7 @@ fn the_dev_set_scoreboard_holds_its_floors() {
     };
     // The tuning part and the checking parts, each held.
     at_least("cwru-fe right", part(Part::CwruFanEnd).right, 27);
-    at_least("cwru-de right", part(Part::CwruDriveEnd).right, 3);
+    at_least("cwru-de right", part(Part::CwruDriveEnd).right, 9);
     at_least("mfpt right", part(Part::Mfpt).right, 12);
     // The investigated drive-end channels carry their localisation evidence.
     let investigated: Vec<_> = board

@@ -2,11 +2,8 @@
 //! optionally plot the envelope spectrum and the kurtogram.
 
 use crate::bearing::{Bearing, Catalog};
-use crate::diagnosis::{
-    self, AnalysisConfig, BandChoice, Diagnosis, Expectation, Fault, FaultFamily, Unit,
-};
+use crate::diagnosis::{self, AnalysisConfig, BandChoice, Diagnosis, Expectation, Fault, Unit};
 use crate::io::{read_recording_at, SampleRateSource};
-use crate::model::{defect_amplitude_curve_with, ModelConfig, ModelKind};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -174,25 +171,20 @@ pub fn config_of(args: &DiagnoseArgs) -> AnalysisConfig {
     }
 }
 
-/// Defect sizes at which the model's amplitude-versus-defect curve is evaluated [m].
-const CURVE_DEFECTS_M: [f64; 6] = [0.5e-6, 1e-6, 2e-6, 4e-6, 8e-6, 16e-6];
-
-/// The model's expectation at this speed and load: the 1 x BPFI amplitude versus the
-/// inner-race defect size (reduced model, 1 s per point), for the severity inversion.
-pub fn model_expectation(bearing: &Bearing, rpm: f64, load_n: f64) -> Result<Expectation> {
-    let mut config = ModelConfig::at(rpm, load_n);
-    config.model = ModelKind::Reduced;
-    config.output.duration_s = 1.0;
-    let mut points = defect_amplitude_curve_with(bearing, &config, &CURVE_DEFECTS_M)
-        .with_context(|| format!("model curve at {rpm:.0} r/min, {load_n} N"))?;
-    // A defect deeper than the contact deflection unloads the ball and the line stops
-    // growing: keep the part of the curve that can be inverted.
-    let increasing = 1 + points.windows(2).take_while(|w| w[1].1 > w[0].1).count();
-    points.truncate(increasing);
-    Ok(Expectation::from_curve_points(
-        FaultFamily::InnerRace,
-        &points,
-    )?)
+/// The model's expectation at this speed and load, as the monitor predicts it
+/// ([`crate::diagnosis::prediction::predict`]: the same severity from both on the same
+/// samples): the 1 x BPFI amplitude versus the inner-race defect size, for the severity
+/// inversion.
+pub fn model_expectation(
+    bearing: &Bearing,
+    rpm: f64,
+    load_n: f64,
+    sample_rate_hz: f64,
+) -> Result<Expectation> {
+    let p = crate::diagnosis::prediction::predict(bearing, rpm, load_n, sample_rate_hz)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("model prediction at {rpm:.0} r/min, {load_n} N"))?;
+    Ok(p.expectation)
 }
 
 pub fn run(args: &DiagnoseArgs) -> Result<()> {
@@ -202,7 +194,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<()> {
     let expectation = if args.no_model {
         None
     } else {
-        match model_expectation(bearing, input.shaft_hz * 60.0, args.load_n) {
+        match model_expectation(bearing, input.shaft_hz * 60.0, args.load_n, input.fs) {
             Ok(e) => Some(e),
             Err(e) => {
                 tracing::warn!("no model expectation, severity from line excess only: {e:#}");

@@ -39,6 +39,15 @@ pub struct EvaluateArgs {
     /// the given speed puts them).
     #[arg(long, default_value_t = 1.0)]
     pub rpm_scale: f64,
+    /// The monitor's scoreboard instead: every record played twice through the monitor
+    /// (the live node's logic, default parameters), hop by hop, beside `bearing
+    /// diagnose`'s verdict on the whole record.
+    #[arg(long)]
+    pub monitor: bool,
+    /// With --monitor: a monitor parameter instead of its default, as `-p` gives it to
+    /// `bearing_monitor` (`long_block_s:=0`); repeatable.
+    #[arg(short = 'p', long = "param", value_name = "NAME:=VALUE")]
+    pub params: Vec<String>,
 }
 
 /// Read and plan the manifest, diagnose every case (at the file's speed x `rpm_scale`),
@@ -210,6 +219,26 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if args.monitor {
+        if args.rpm_scale != 1.0 {
+            bail!("--rpm-scale is for the diagnosis scoreboard, not with --monitor");
+        }
+        let board = super::evaluate_monitor::evaluate_monitor(
+            &args.manifest,
+            args.only.as_deref(),
+            threads,
+            &args.params,
+        )?;
+        if let Some(path) = &args.plot {
+            super::evaluate_monitor_plot::plot(path, &board)?;
+        }
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&board)?);
+        } else {
+            super::evaluate_monitor::print_text(&board);
+        }
+        return Ok(());
+    }
     let board = evaluate(
         &args.manifest,
         args.only.as_deref(),

@@ -5,6 +5,8 @@ pub mod diagnose;
 pub mod diagnose_plot;
 pub mod error_line;
 pub mod evaluate;
+pub mod evaluate_monitor;
+mod evaluate_monitor_plot;
 mod evaluate_plot;
 pub mod faults;
 pub mod plot;

@@ -53,6 +53,7 @@ pub mod families;
 pub mod levels;
 pub mod lookalikes;
 pub mod orders;
+pub mod prediction;
 pub mod search;
 pub mod severity;
 

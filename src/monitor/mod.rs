@@ -4,6 +4,9 @@
 pub mod alarm;
 pub mod checks;
 pub mod inputs;
+pub mod long_block;
+pub mod long_diagnosis;
+pub mod long_verdicts;
 pub mod problems;
 pub mod speed_track;
 pub mod window;
@@ -18,6 +21,9 @@ pub use inputs::{
     vibration_scale, AssembledBatch, Freshness, ImuAxis, ImuBatcher, InputError, OperatingBin,
     SpeedUnit,
 };
+pub use long_block::{LongBlock, LongBlockConfig, LongBlockJob};
+pub use long_diagnosis::{LongDiagnoser, LongResult, LongSlot};
+pub use long_verdicts::{LongVerdict, LongVerdicts};
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
 pub use speed_track::{NoProfile, SpeedTrack};
 pub use window::{hop_stagger, BatchRejected, Continuity, RollingWindow, WindowConfig};

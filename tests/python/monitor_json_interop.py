@@ -74,6 +74,8 @@ def severity_differences(msg, js):
         a, b = getattr(msg, f), js[f]
         if f == "calibrated":
             a = bool(a)
+        if isinstance(a, float) and math.isnan(a):
+            a = None  # NaN (not known, e.g. equivalent_defect_um without a fault) is `null` in JSON
         if a != b:
             diff.append((f, a, b))
     for f in ARRAY_FIELDS:

@@ -38,6 +38,18 @@ impl Fault {
             Fault::None => "none",
         }
     }
+    /// The fault of a wire name ([`Fault::name`]); `None` for any other text.
+    pub fn from_name(name: &str) -> Option<Fault> {
+        [
+            Fault::InnerRace,
+            Fault::OuterRace,
+            Fault::Ball,
+            Fault::Cage,
+            Fault::None,
+        ]
+        .into_iter()
+        .find(|f| f.name() == name)
+    }
 }
 
 impl From<FaultFamily> for Fault {

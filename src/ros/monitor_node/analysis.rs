@@ -8,6 +8,13 @@
 //! latches it: a fault (or a higher level) is raised after `alarm_raise_hops`
 //! consecutive hops, cleared after `alarm_clear_hops`. /diagnostics carries the
 //! evidence's own verdict of the hop (`evidence_fault`) next to the alarm (`fault`).
+//!
+//! Beside the hop window, the channel keeps a long block (its newest `long_block_s` of
+//! one steady speed, [`LongBlock`]) and diagnoses it as `bearing diagnose` diagnoses a
+//! record: once a diagnosis of the current block is in, the alarm follows that verdict
+//! (and its severity), so that on a stationary signal the monitor says what the diagnosis
+//! says; before it (the first seconds, a speed change, a run-up in orders) the alarm
+//! follows the accumulated evidence of the hops.
 
 use std::time::Instant;
 
@@ -17,7 +24,8 @@ use crate::diagnosis::levels::iso_index;
 use crate::diagnosis::severity::level_of;
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
 use crate::monitor::{
-    continuity_problem, InputQuality, Latch, RollingWindow, SpeedTrack, WindowConfig,
+    continuity_problem, Continuity, InputQuality, Latch, LongBlock, LongDiagnoser, LongSlot,
+    LongVerdicts, RollingWindow, SpeedTrack, WindowConfig,
 };
 use crate::ros::diagnostics::AnalysisFailures;
 use crate::ros::messages::builtin_interfaces::Time;
@@ -84,6 +92,9 @@ pub struct LastResult {
     /// Effective number of averaged spectra, and the evidence's age [s].
     pub averages: f64,
     pub evidence_age_s: f64,
+    /// The long block's verdict in force, and that block's length [s] (0: none yet).
+    pub long_block_fault: &'static str,
+    pub long_block_s: f64,
 }
 
 /// Outputs of one hop.
@@ -123,6 +134,11 @@ pub struct Channel {
     pub quality: InputQuality,
     /// The speed of its hops: estimate, order tracking.
     pub speed: ChannelSpeed,
+    long: LongBlock,
+    long_slot: LongSlot,
+    /// The sequence of the newest long result read from the slot.
+    long_seen: u64,
+    long_verdicts: LongVerdicts,
 }
 
 /// Problems younger than this show in a channel's /diagnostics message and level [s]
@@ -159,6 +175,39 @@ impl Channel {
             latencies_ms: Vec::new(),
             quality: InputQuality::default(),
             speed: ChannelSpeed::new(s),
+            long: LongBlock::new(crate::monitor::LongBlockConfig {
+                min_s: 2.0 * window_s,
+                ..s.long_block()
+            }),
+            long_slot: LongSlot::default(),
+            long_seen: 0,
+            long_verdicts: LongVerdicts::default(),
+        }
+    }
+
+    /// The long block starts again (window restart, speed or load jump, a hop in orders):
+    /// its verdict is dropped with it.
+    fn restart_long_block(&mut self) {
+        self.long.restart();
+        self.long_verdicts.forget();
+    }
+
+    /// Reads the long block's newest result: a diagnosis of the current block becomes the
+    /// verdict in force; a failure is counted and named like a failed hop.
+    fn read_long_result(&mut self, now_s: f64) {
+        let Some(r) = self.long_slot.newer_than(self.long_seen) else {
+            return;
+        };
+        self.long_seen = r.sequence;
+        if r.generation != self.long.generation() {
+            return; // the block restarted since: stale
+        }
+        match r.diagnosis {
+            Ok(diagnosis) => self.long_verdicts.take(diagnosis, r.len_s),
+            Err(e) => {
+                self.failures.record(now_s, e.clone());
+                self.last_error = Some(e);
+            }
         }
     }
 
@@ -186,15 +235,21 @@ impl Channel {
         bearing: &Bearing,
         settings: &MonitorSettings,
         cache: &ExpectationCache,
+        long: &LongDiagnoser,
     ) -> Option<HopOutput> {
         let appended = self.window.push(stamp_s, rate_hz, samples);
         if let Some(problem) = continuity_problem(&appended, rate_hz) {
             self.quality.record(problem, now_s);
         }
-        if let Err(e) = appended {
-            self.last_error = Some(e.to_string());
-            return None;
+        match appended {
+            Err(e) => {
+                self.last_error = Some(e.to_string());
+                return None;
+            }
+            Ok(Continuity::Gap(_) | Continuity::RateChanged(_)) => self.restart_long_block(),
+            Ok(_) => {}
         }
+        self.long.push(rate_hz, samples);
         let bins = (settings.model_speed_bin_rpm, settings.model_load_bin_n);
         if self.hops == 0 && settings.use_model {
             // ask for the model early, so that the first hop has its prediction
@@ -248,7 +303,19 @@ impl Channel {
         if let Some(r) = restart.filter(|r| *r != Restart::Started) {
             self.evidence_restarts += 1;
             self.last_restart = Some(r.to_string());
+            self.restart_long_block();
         }
+        let generation = self.long.generation();
+        let job = self.long.hop(end_s, shaft_hz, hop.order_tracked);
+        if self.long.generation() != generation {
+            self.long_verdicts.forget(); // a speed change or a hop in orders restarted it
+        }
+        if let Some(job) = job {
+            if !long.submit(job, bearing, expectation, &self.long_slot) {
+                self.long.refused();
+            }
+        }
+        self.read_long_result(now_s);
         let accumulated = self.evidence.spectra(shaft_hz);
         let d = diagnosis::decide(
             &spectra_of_block,
@@ -260,7 +327,9 @@ impl Channel {
         );
         self.hops += 1;
         let header = Header::new(Time::from_nanos((end_s * 1e9) as i64), &self.frame_id);
-        let defect_m = d
+        let verdict = self.long_verdicts.in_force().map(|v| &v.diagnosis);
+        let defect_m = verdict
+            .unwrap_or(&d)
             .severity
             .equivalent_defect_um
             .unwrap_or(settings.warn_defect_um)
@@ -306,8 +375,9 @@ impl Channel {
         })
     }
 
-    /// The FaultSeverity of the hop: the latched fault and level (hysteresis on the
-    /// accumulated verdict and on the ISO level), the accumulated confidence.
+    /// The FaultSeverity of the hop `d`: the latched fault and level (hysteresis on the
+    /// verdict in force, the long block's once it has one, else the accumulated
+    /// evidence's, and on the ISO level of the hop), the verdict's confidence and severity.
     fn report(
         &mut self,
         d: &Diagnosis,
@@ -316,8 +386,25 @@ impl Channel {
         rpm: f64,
         settings: &MonitorSettings,
     ) -> FaultSeverity {
+        // taken out for the call (a Diagnosis holds spectra: not cloned every hop)
+        let long = std::mem::take(&mut self.long_verdicts);
+        let m = self.report_with(d, &long, header, bearing, rpm, settings);
+        self.long_verdicts = long;
+        m
+    }
+
+    fn report_with(
+        &mut self,
+        d: &Diagnosis,
+        long: &LongVerdicts,
+        header: Header,
+        bearing: &Bearing,
+        rpm: f64,
+        settings: &MonitorSettings,
+    ) -> FaultSeverity {
         let h = settings.hysteresis();
-        let fault = *self.fault_alarm.update(d.fault, d.fault == Fault::None, h);
+        let v = long.in_force().map_or(d, |l| &l.diagnosis);
+        let fault = *self.fault_alarm.update(v.fault, v.fault == Fault::None, h);
         let config = AnalysisConfig::default();
         let iso_seen = level_of(iso_index(
             d.velocity_rms_mm_s,
@@ -328,22 +415,23 @@ impl Channel {
         let iso_level = *self.iso_alarm.update(iso_seen, lowering, h);
         let fault_level = match fault {
             Fault::None => Level::Ok,
-            f if f == d.fault => d.severity.level.max(Level::Warn),
+            f if f == v.fault => v.severity.level.max(Level::Warn),
             _ => Level::Warn,
         };
         let level = iso_level.max(fault_level);
         let f = fault_frequencies(bearing, rpm / 60.0);
         let mut m = FaultSeverity::kinematics(header, &bearing.id, rpm, &f);
         m.fault = fault_name(fault).to_string();
-        m.confidence = if fault == d.fault { d.confidence } else { 0.0 };
-        m.severity_index = d.severity.index;
+        m.confidence = if fault == v.fault { v.confidence } else { 0.0 };
+        m.severity_index = v.severity.index;
         m.level = level_byte(level);
-        m.equivalent_defect_um = if fault == d.fault {
-            d.severity.equivalent_defect_um.unwrap_or(0.0)
-        } else {
-            0.0
+        // not known (no fault latched, or not the verdict's): NaN, never a stand-in 0
+        m.equivalent_defect_um = match (fault, v.severity.equivalent_defect_um) {
+            (Fault::None, _) => f64::NAN,
+            (f, Some(um)) if f == v.fault => um,
+            _ => f64::NAN,
         };
-        m.calibrated = d.severity.calibrated;
+        m.calibrated = v.severity.calibrated;
         m.velocity_rms_mm_s = d.velocity_rms_mm_s;
         m.iso_zone = format!("{:?}", d.iso_zone);
         let verdict = match fault {
@@ -351,8 +439,17 @@ impl Channel {
             f => format!("{} (confidence {:.2})", fault_name(f), m.confidence),
         };
         let averages = self.evidence.averages();
+        let long_text = match long.latched() {
+            Some(l) => format!(
+                "long block: {:.1} s diagnosed, {}: {}",
+                l.len_s,
+                fault_name(l.diagnosis.fault),
+                l.diagnosis.reason
+            ),
+            None => format!("long block: {:.1} s, not yet diagnosed", self.long.len_s()),
+        };
         let message = format!(
-            "level {}: overall velocity {:.1} mm/s, ISO zone {}; {verdict} [evidence: {:.0} averages over {:.0} s: {}]",
+            "level {}: overall velocity {:.1} mm/s, ISO zone {}; {verdict} [{long_text}] [evidence: {:.0} averages over {:.0} s: {}]",
             level_text(level),
             d.velocity_rms_mm_s,
             m.iso_zone,
@@ -372,6 +469,10 @@ impl Channel {
             model_used: false,
             averages,
             evidence_age_s: self.evidence.age_s(),
+            long_block_fault: long
+                .latched()
+                .map_or("none", |l| fault_name(l.diagnosis.fault)),
+            long_block_s: long.latched().map_or(0.0, |l| l.len_s),
         });
         m
     }

@@ -83,6 +83,11 @@ impl Channel {
                 "evidence_age_s",
                 format!("{:.1}", r.map_or(0.0, |r| r.evidence_age_s)),
             )
+            .with_value("long_block_fault", r.map_or("none", |r| r.long_block_fault))
+            .with_value(
+                "long_block_s",
+                format!("{:.1}", r.map_or(0.0, |r| r.long_block_s)),
+            )
             .with_value("evidence_restarts", self.evidence_restarts)
             .with_value("hops", self.hops)
             .with_value("failed_hops", self.failures.total);

@@ -9,8 +9,8 @@ use std::time::Instant;
 use crate::bearing::Bearing;
 use crate::monitor::{
     check_assembled_batch, check_vibration_batch, hop_stagger, BatchLimits, CheckedBatch,
-    Freshness, ImuBatcher, InputProblem, InputQuality, SpeedFilter, SpeedLimits, SpeedTrack,
-    SpeedUnit,
+    Freshness, ImuBatcher, InputProblem, InputQuality, LongDiagnoser, SpeedFilter, SpeedLimits,
+    SpeedTrack, SpeedUnit,
 };
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
@@ -33,6 +33,8 @@ pub struct MonitorCore {
     speed: Freshness,
     vibration: Freshness,
     cache: ExpectationCache,
+    /// Where the channels' long blocks are diagnosed (inline unless set).
+    long: LongDiagnoser,
     bearing: Bearing,
     imu: ImuBatcher,
     speed_filter: SpeedFilter,
@@ -60,11 +62,19 @@ impl MonitorCore {
             speed: Freshness::default(),
             vibration: Freshness::default(),
             cache,
+            long: LongDiagnoser::inline(),
             bearing,
             imu: ImuBatcher::default(),
             speed_filter: SpeedFilter::default(),
             quality: InputQuality::default(),
         })
+    }
+
+    /// Diagnoses the channels' long blocks with `long` ([`LongDiagnoser::background`] in
+    /// the live node; without this call, inline: deterministic, for replay and tests).
+    pub fn with_long_diagnoser(mut self, long: LongDiagnoser) -> Self {
+        self.long = long;
+        self
     }
 
     /// The settings in force.
@@ -96,6 +106,7 @@ impl MonitorCore {
         if window_changed
             || current.hop_s != self.applied.hop_s
             || current.evidence() != self.applied.evidence()
+            || current.long_block() != self.applied.long_block()
         {
             for (k, c) in self.channels.values_mut().enumerate() {
                 *c = Channel::new(&c.frame_id, current, window_s, hop_stagger(k));
@@ -261,6 +272,7 @@ impl MonitorCore {
             &self.bearing,
             settings,
             &self.cache,
+            &self.long,
         )
     }
 

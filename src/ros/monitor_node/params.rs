@@ -46,6 +46,8 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("max_channels", Integer(64)),
         ("input_queue_depth", Integer(64)),
         ("evidence_time_s", Double(30.0)),
+        ("long_block_s", Double(10.0)),
+        ("long_block_interval_s", Double(5.0)),
         ("evidence_speed_jump", Double(0.03)),
         ("evidence_load_jump", Double(0.2)),
         ("alarm_raise_hops", Integer(3)),
@@ -94,6 +96,10 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
             positive(name, *v, crate::diagnosis::evidence::MAX_DRIFT)
         }
         ("evidence_load_jump", Double(v)) => positive(name, *v, 10.0),
+        ("long_block_s", Double(v)) if !(v.is_finite() && (0.0..=60.0).contains(v)) => Err(
+            format!("long_block_s must be 0 (no long block) ..= 60 s, got {v}"),
+        ),
+        ("long_block_interval_s", Double(v)) => positive(name, *v, 600.0),
         ("alarm_raise_hops" | "alarm_clear_hops", Integer(n)) if !(1..=1000).contains(n) => {
             Err(format!("{name} must be 1..=1000, got {n}"))
         }
@@ -227,6 +233,10 @@ pub struct MonitorSettings {
     pub evidence_speed_jump: f64,
     /// Relative load change between hops that restarts the evidence.
     pub evidence_load_jump: f64,
+    /// The long block diagnosed as `bearing diagnose` would [s]; 0: none.
+    pub long_block_s: f64,
+    /// New samples between two diagnoses of a full long block [s].
+    pub long_block_interval_s: f64,
     /// Consecutive hops before a fault or a higher level is raised.
     pub alarm_raise_hops: u32,
     /// Consecutive hops before a fault is cleared or a level lowered.
@@ -272,6 +282,8 @@ impl Default for MonitorSettings {
             evidence_time_s: 30.0,
             evidence_speed_jump: 0.03,
             evidence_load_jump: 0.2,
+            long_block_s: 10.0,
+            long_block_interval_s: 5.0,
             alarm_raise_hops: 3,
             alarm_clear_hops: 6,
             warn_defect_um: 5.0,
@@ -312,6 +324,18 @@ impl MonitorSettings {
             time_s: self.evidence_time_s,
             speed_jump: self.evidence_speed_jump,
             load_jump: self.evidence_load_jump,
+        }
+    }
+
+    /// The long block's lengths: `long_block_s` every `long_block_interval_s`, from twice
+    /// `window_s` (a channel's: twice its analysis window), restarted when the speed moves
+    /// by `order_tracking_speed_change`.
+    pub fn long_block(&self) -> crate::monitor::LongBlockConfig {
+        crate::monitor::LongBlockConfig {
+            block_s: self.long_block_s,
+            interval_s: self.long_block_interval_s,
+            min_s: 2.0 * self.window_s,
+            max_speed_change: self.order_tracking_speed_change,
         }
     }
 
@@ -368,6 +392,8 @@ impl NodeSettings for MonitorSettings {
             ("evidence_time_s", Double(v)) => self.evidence_time_s = *v,
             ("evidence_speed_jump", Double(v)) => self.evidence_speed_jump = *v,
             ("evidence_load_jump", Double(v)) => self.evidence_load_jump = *v,
+            ("long_block_s", Double(v)) => self.long_block_s = *v,
+            ("long_block_interval_s", Double(v)) => self.long_block_interval_s = *v,
             ("alarm_raise_hops", Integer(n)) => self.alarm_raise_hops = (*n).clamp(1, 1000) as u32,
             ("alarm_clear_hops", Integer(n)) => self.alarm_clear_hops = (*n).clamp(1, 1000) as u32,
             ("warn_defect_um", Double(v)) => self.warn_defect_um = *v,

@@ -26,6 +26,7 @@ use super::clock::MonitorClock;
 use super::core::MonitorCore;
 use super::expectations::ExpectationCache;
 use super::params::MonitorSettings;
+use crate::monitor::LongDiagnoser;
 
 /// One input message with its wall-clock arrival (the start of the hop latency).
 pub enum Input {
@@ -102,10 +103,11 @@ impl AnalysisPool {
         let mut shards = Vec::with_capacity(n);
         for k in 0..n {
             let share = start.max_channels / n + usize::from(k < start.max_channels % n);
-            let core = Arc::new(Mutex::new(MonitorCore::new(
-                shard_settings(start, share),
-                cache.clone(),
-            )?));
+            // each shard has its own long-block worker, of low priority (hops first)
+            let core = Arc::new(Mutex::new(
+                MonitorCore::new(shard_settings(start, share), cache.clone())?
+                    .with_long_diagnoser(LongDiagnoser::background()),
+            ));
             let (queue, rx) = mpsc::channel(queue_depth.max(1));
             let worker = Worker {
                 core: Arc::clone(&core),
