@@ -52,6 +52,8 @@ fn every_parameter_with_an_invalid_value_has_a_refusal() {
         ("evidence_time_s", d(-1.0)),
         ("evidence_speed_jump", d(0.5)),
         ("evidence_load_jump", d(0.0)),
+        ("long_block_s", d(-1.0)),
+        ("long_block_interval_s", d(0.0)),
         ("alarm_raise_hops", Integer(0)),
         ("alarm_clear_hops", Integer(5000)),
         ("warn_defect_um", d(0.0)),
