@@ -69,7 +69,8 @@
                                     # block doubled, then every long_block_interval_s; restarted by a gap, a speed
                                     # change over order_tracking_speed_change, an evidence restart or a hop in orders.
                                     # Memory: 8 bytes x rate x long_block_s per channel (2 MB at 25.6 kHz).
-    long_block_interval_s: 5.0      # new samples between two diagnoses of a full long block [s], 0 < x <= 600
+    long_block_interval_s: 10.0     # new samples between two diagnoses of a full long block [s], 0 < x <= 600
+                                    # (analyze() on 10 s at 25.6 kHz: ~250 ms of CPU; 5 s gave the same dev-set board)
     alarm_raise_hops: 3             # consecutive hops before a fault (or a higher level) is raised, 1..1000
     alarm_clear_hops: 6             # consecutive hops before a fault is cleared (or a level lowered), 1..1000
     warn_defect_um: 5.0             # defect size [um] of the model's expected lines when no equivalent defect is estimated, 0 < x <= 1e4

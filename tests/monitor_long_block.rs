@@ -32,7 +32,7 @@ fn outer_race(seconds: f64) -> Vec<f64> {
 
 #[test]
 fn the_verdict_in_force_is_the_diagnosis_of_the_newest_long_block() {
-    let x = outer_race(16.0);
+    let x = outer_race(21.0);
     let params = [
         "bearing:=SKF-6205".to_string(),
         "use_model:=false".to_string(),
@@ -47,7 +47,7 @@ fn the_verdict_in_force_is_the_diagnosis_of_the_newest_long_block() {
     let blocks: Vec<(f64, f64, &'static str)> = reports
         .iter()
         .map(report_time_s)
-        .filter(|&t| t >= 10.0)
+        .filter(|&t| t >= 17.5)
         .map(|t| {
             let end = (t * FS).round() as usize + 1;
             let block = &held[end - (10.0 * FS) as usize..end];
@@ -65,10 +65,10 @@ fn the_verdict_in_force_is_the_diagnosis_of_the_newest_long_block() {
         })
         .collect();
     assert!(blocks.iter().all(|b| b.2 == "outer_race"), "{blocks:?}");
-    // from the first full block diagnosed on (13 s: 2, 4, 8 s, then every 5 s), every
+    // from the first full block diagnosed on (18 s: 2, 4, 8 s, then every 10 s), every
     // report's confidence is that of a 10 s block's diagnosis at or before it
-    let late: Vec<_> = reports.iter().filter(|m| report_time_s(m) > 13.5).collect();
-    assert!(late.len() >= 4, "{} reports after 13.5 s", late.len());
+    let late: Vec<_> = reports.iter().filter(|m| report_time_s(m) > 18.5).collect();
+    assert!(late.len() >= 4, "{} reports after 18.5 s", late.len());
     for m in late {
         let t = report_time_s(m);
         assert_eq!(m.fault, "outer_race", "at {t:.2} s");
@@ -83,7 +83,7 @@ fn the_verdict_in_force_is_the_diagnosis_of_the_newest_long_block() {
         // no model, no severity estimate: not known, NaN (never a stand-in 0)
         assert!(m.equivalent_defect_um.is_nan());
     }
-    let d = core.diagnostics("m", Time::default(), 1_700_000_016.0);
+    let d = core.diagnostics("m", Time::default(), 1_700_000_021.0);
     let value = |key: &str| {
         d.status[0]
             .values

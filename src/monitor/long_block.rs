@@ -38,7 +38,7 @@ impl Default for LongBlockConfig {
     fn default() -> Self {
         LongBlockConfig {
             block_s: 10.0,
-            interval_s: 5.0,
+            interval_s: 10.0,
             min_s: 2.0,
             max_speed_change: 0.02,
         }
@@ -216,9 +216,9 @@ mod tests {
         let got = jobs(&mut b, 30.0, |_| 30.0);
         let lengths: Vec<f64> = got.iter().map(|j| j.0).collect();
         let times: Vec<f64> = got.iter().map(|j| (j.1 * 10.0).round() / 10.0).collect();
-        // 2, 4, 8 s (doublings), then 10 s blocks every 5 s of new samples
-        assert_eq!(lengths, vec![2.0, 4.0, 8.0, 10.0, 10.0, 10.0, 10.0]);
-        assert_eq!(times, vec![2.0, 4.0, 8.0, 13.0, 18.0, 23.0, 28.0]);
+        // 2, 4, 8 s (doublings), then 10 s blocks every 10 s of new samples
+        assert_eq!(lengths, vec![2.0, 4.0, 8.0, 10.0, 10.0]);
+        assert_eq!(times, vec![2.0, 4.0, 8.0, 18.0, 28.0]);
     }
 
     #[test]
