@@ -104,13 +104,16 @@ pub fn report_time_s(m: &FaultSeverity) -> f64 {
     m.header.stamp.to_seconds() - PLAY_START_S
 }
 
+/// A case's hops (time, fault), where its second pass starts [s], the last message.
+type Played = (Vec<(f64, Fault)>, f64, String);
+
 fn play_case(
     folder: &Path,
     case: &Case,
     diagnosis: Option<Fault>,
     params: &[String],
 ) -> MonitorCaseResult {
-    let played = (|| -> Result<(Vec<(f64, Fault)>, f64, String)> {
+    let played = (|| -> Result<Played> {
         let rec = read_recording(folder.join(&case.path))?;
         let ch = rec.channel(Some(case.channel))?;
         let fs = rec.sample_rate_hz.context("no sample rate")?;
