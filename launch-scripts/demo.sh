@@ -6,7 +6,8 @@
 #
 # Usage: launch-scripts/demo.sh [--duration-s S] [--debug] [-- extra sim ROS args]
 #   e.g. launch-scripts/demo.sh --duration-s 30 -- -p defect_um:=0.0   (healthy bearing)
-# Env: ROS_DOMAIN_ID (default 42), DEMO_PROFILE=release|debug.
+# Env: ROS_DOMAIN_ID (default 42), DEMO_PROFILE=release|debug,
+#      BEARING_SKIP_BUILD=1 (the binaries are built: test-all.sh built them once).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 duration=25
@@ -22,7 +23,9 @@ while [[ $# -gt 0 ]]; do
 done
 
 if [[ "${BEARING_IN_NETNS:-}" != "1" ]]; then
-    if [[ "$profile" == release ]]; then
+    if [[ "${BEARING_SKIP_BUILD:-}" == "1" ]]; then
+        :
+    elif [[ "$profile" == release ]]; then
         cargo build --release --bins
     else
         cargo build --bins

@@ -7,6 +7,7 @@
 # Usage: launch-scripts/test-bags.sh        (exit 0 only when every check passed)
 #   BEARING_DATA_DIR   the recordings (default ../shared/data); missing: SKIPPED, exit 0
 #   BEARING_ROS_VENV   the Python venv (default: set up by launch-scripts/setup-python-env.sh)
+#   BEARING_SKIP_BUILD=1  target/debug/bearing is built already (test-all.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
@@ -20,8 +21,10 @@ VENV="${BEARING_ROS_VENV:-}"
 if [[ -z "$VENV" ]]; then
     VENV="$(launch-scripts/setup-python-env.sh | tail -n 1)"
 fi
-echo "== cargo build --bin bearing" >&2
-cargo build --quiet --bin bearing
+if [[ "${BEARING_SKIP_BUILD:-}" != "1" ]]; then
+    echo "== cargo build --bin bearing" >&2
+    cargo build --quiet --bin bearing
+fi
 BEARING="${CARGO_TARGET_DIR:-$ROOT/target}/debug/bearing"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT

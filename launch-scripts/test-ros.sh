@@ -18,6 +18,7 @@
 #               (lifecycle_msgs services and transition_event from rclpy: each transition,
 #               refused ones, and that an unconfigured or inactive monitor publishes nothing).
 #   BEARING_TEST_ROS_OUT=DIR keeps the outputs (monitor JSON, the plotter's PNG) in DIR.
+#   BEARING_SKIP_BUILD=1: the binaries in target/debug are built already (test-all.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
@@ -25,8 +26,10 @@ ROOT="$PWD"
 if [[ "${BEARING_IN_NETNS:-}" != "1" ]]; then
     VENV="$(launch-scripts/setup-python-env.sh | tail -n 1)"
     launch-scripts/build-interfaces.sh
-    echo "== cargo build --bin ros_probe --bin bearing_sim --bin bearing_monitor" >&2
-    cargo build --quiet --bin ros_probe --bin bearing_sim --bin bearing_monitor
+    if [[ "${BEARING_SKIP_BUILD:-}" != "1" ]]; then
+        echo "== cargo build --bin ros_probe --bin bearing_sim --bin bearing_monitor" >&2
+        cargo build --quiet --bin ros_probe --bin bearing_sim --bin bearing_monitor
+    fi
     export BEARING_ROS_VENV="$VENV"
     exec launch-scripts/netns-run.sh "$0" "$@"
 fi
