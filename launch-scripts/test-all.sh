@@ -7,7 +7,9 @@
 # the data folder exists (BEARING_DATA_DIR, default ../shared/data beside the project)
 # and are reported as SKIPPED, with the reason, when it does not.
 #
-# The stages, each timed (wall and CPU seconds, a table at the end, also on failure):
+# The stages, each timed (wall and CPU seconds, a table at the end). A failed stage is
+# reported and the others still run (the exit status is 1), but nothing runs without the
+# build. The stages:
 #   python env      the venv with rclpy and the interface package (setup-python-env.sh,
 #                   build-interfaces.sh), in the background from the start, niced: mostly
 #                   downloads and a small cmake build, done while Rust compiles
@@ -52,9 +54,10 @@ stage_run() { # stage_run NAME CMD...: runs CMD (with set -e), records its times
     echo "$(( ($(date +%s%N) - t0) / 1000000 )) $rc" > "$STAGE_DIR/$name.wall"
     return "$rc"
 }
-stage() { # stage NAME CMD...: one stage in the foreground
+failed_stages=()
+stage() { # stage NAME CMD...: one stage in the foreground; a failure is noted and the run goes on
     stage_names+=("$1")
-    stage_run "$@"
+    stage_run "$@" || failed_stages+=("$1")
 }
 stage_bg() { # stage_bg NAME CMD...: one stage in the background (a process group of its
     local name="$1" # own, ended on failure), its output kept for stage_wait
@@ -64,15 +67,14 @@ stage_bg() { # stage_bg NAME CMD...: one stage in the background (a process grou
     stage_pids[$name]=$!
     set +m
 }
-stage_wait() { # stage_wait NAME...: waits for background stages, prints their output; fails if one failed
-    local name failed=0
+stage_wait() { # stage_wait NAME...: waits for background stages, prints their output, notes failures
+    local name
     for name in "$@"; do
-        wait "${stage_pids[$name]}" || failed=1
+        wait "${stage_pids[$name]}" || failed_stages+=("$name")
         unset "stage_pids[$name]"
         echo "== output of '$name'"
         cat "$STAGE_DIR/$name.log"
     done
-    return "$failed"
 }
 tests_summary() { # the Rust test counts of the runs so far (their `test result:` lines)
     cat "$STAGE_DIR"/*.log 2>/dev/null | awk '/^test result:/ {
@@ -132,6 +134,7 @@ for line in sys.stdin:
 }
 echo "== build: cargo test --lib --bins --tests --no-run (the dev profile; every later stage runs these binaries)"
 stage "build (cargo test --no-run)" build
+[[ ${#failed_stages[@]} -eq 0 ]] || exit 1 # nothing later can run without it
 export BEARING_SKIP_BUILD=1
 
 # Every test binary runs inside a loopback-only namespace, whether it opens DDS or not.
@@ -159,17 +162,21 @@ demo_check() {
     [[ -n "$since" ]] && awk -v s="$since" 'BEGIN { exit !(s <= 10) }' \
         || { echo "demo: not inner_race on every report after 10 s" >&2; exit 1; }
 }
-demo_and_readme() {
+demo_and_readme() { # (each stage runs, the lane fails if one failed)
+    local rc=0
     echo "== demo (launch-scripts/demo.sh --debug --duration-s 12)"
-    stage_run "demo" demo_check
+    stage_run "demo" demo_check || rc=1
     echo "== the README's by-hand ROS commands, pasted in order (launch-scripts/test-readme.sh)"
-    stage_run "readme by-hand" launch-scripts/test-readme.sh
+    stage_run "readme by-hand" launch-scripts/test-readme.sh || rc=1
+    return "$rc"
 }
 rclpy_and_bags() {
+    local rc=0
     echo "== ROS 2 interop with a real rclpy (launch-scripts/test-ros.sh)"
-    stage_run "rclpy (test-ros)" launch-scripts/test-ros.sh
+    stage_run "rclpy (test-ros)" launch-scripts/test-ros.sh || rc=1
     echo "== rosbag2 bags with rosbags (launch-scripts/test-bags.sh)"
-    stage_run "bags (rosbags)" launch-scripts/test-bags.sh
+    stage_run "bags (rosbags)" launch-scripts/test-bags.sh || rc=1
+    return "$rc"
 }
 
 echo "== waiting for the python venv and interface package"
@@ -187,3 +194,8 @@ stage_names+=("rclpy (test-ros)" "bags (rosbags)")
 stage_bg "lane: rclpy, bags" rclpy_and_bags
 stage_bg "clippy (niced)" nice -n 19 cargo clippy --all-targets --quiet -- -D warnings
 stage_wait "ros_* tests (DDS)" "lane: demo, readme" "lane: rclpy, bags" "clippy (niced)"
+
+if [[ ${#failed_stages[@]} -gt 0 ]]; then
+    echo "!! FAILED: ${failed_stages[*]}" >&2
+    exit 1
+fi

@@ -25,5 +25,5 @@ for f in tests/*.rs; do
     t=$(basename "$f" .rs)
     [[ "$t" == ros_* ]] || tests+=(--test "$t")
 done
-exec cargo test --lib --bins "${tests[@]}" -- "${ignored[@]}" \
+exec cargo test --no-fail-fast --lib --bins "${tests[@]}" -- "${ignored[@]}" \
     --test-threads="${BEARING_TEST_THREADS:-$(nproc)}" "$@"
