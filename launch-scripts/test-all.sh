@@ -43,7 +43,9 @@ declare -A stage_pids=()
 cpu_seconds() { # the output of `times` -> total CPU seconds
     awk '{ for (i = 1; i <= NF; i++) { split($i, a, /[ms]/); t += a[1] * 60 + a[2] } } END { printf "%.1f", t }'
 }
-stage_run() { # stage_run NAME CMD...: runs CMD (with set -e), records its times, fails as CMD fails
+# Never call stage_run where a failure is tested (`stage_run ... || x`): bash would then
+# ignore set -e inside CMD too. It returns 0; stage_ok NAME says how the stage ended.
+stage_run() { # stage_run NAME CMD...: runs CMD (with set -e), records its times and status
     local name="$1" t0 rc
     shift
     t0=$(date +%s%N)
@@ -52,12 +54,16 @@ stage_run() { # stage_run NAME CMD...: runs CMD (with set -e), records its times
     rc=$?
     set -e
     echo "$(( ($(date +%s%N) - t0) / 1000000 )) $rc" > "$STAGE_DIR/$name.wall"
-    return "$rc"
+}
+stage_ok() { # stage_ok NAME: did the stage end with status 0
+    local wall rc
+    read -r wall rc < "$STAGE_DIR/$1.wall" && [[ "$rc" == 0 ]]
 }
 failed_stages=()
 stage() { # stage NAME CMD...: one stage in the foreground; a failure is noted and the run goes on
     stage_names+=("$1")
-    stage_run "$@" || failed_stages+=("$1")
+    stage_run "$@"
+    stage_ok "$1" || failed_stages+=("$1")
 }
 stage_bg() { # stage_bg NAME CMD...: one stage in the background (a process group of its
     local name="$1" # own, ended on failure), its output kept for stage_wait
@@ -70,7 +76,8 @@ stage_bg() { # stage_bg NAME CMD...: one stage in the background (a process grou
 stage_wait() { # stage_wait NAME...: waits for background stages, prints their output, notes failures
     local name
     for name in "$@"; do
-        wait "${stage_pids[$name]}" || failed_stages+=("$name")
+        wait "${stage_pids[$name]}" || true
+        stage_ok "$name" || failed_stages+=("$name")
         unset "stage_pids[$name]"
         echo "== output of '$name'"
         cat "$STAGE_DIR/$name.log"
@@ -165,17 +172,21 @@ demo_check() {
 demo_and_readme() { # (each stage runs, the lane fails if one failed)
     local rc=0
     echo "== demo (launch-scripts/demo.sh --debug --duration-s 12)"
-    stage_run "demo" demo_check || rc=1
+    stage_run "demo" demo_check
+    stage_ok "demo" || rc=1
     echo "== the README's by-hand ROS commands, pasted in order (launch-scripts/test-readme.sh)"
-    stage_run "readme by-hand" launch-scripts/test-readme.sh || rc=1
+    stage_run "readme by-hand" launch-scripts/test-readme.sh
+    stage_ok "readme by-hand" || rc=1
     return "$rc"
 }
 rclpy_and_bags() {
     local rc=0
     echo "== ROS 2 interop with a real rclpy (launch-scripts/test-ros.sh)"
-    stage_run "rclpy (test-ros)" launch-scripts/test-ros.sh || rc=1
+    stage_run "rclpy (test-ros)" launch-scripts/test-ros.sh
+    stage_ok "rclpy (test-ros)" || rc=1
     echo "== rosbag2 bags with rosbags (launch-scripts/test-bags.sh)"
-    stage_run "bags (rosbags)" launch-scripts/test-bags.sh || rc=1
+    stage_run "bags (rosbags)" launch-scripts/test-bags.sh
+    stage_ok "bags (rosbags)" || rc=1
     return "$rc"
 }
 
