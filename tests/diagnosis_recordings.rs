@@ -3,6 +3,8 @@
 //! deliberately wrong speeds. Needs the data folder (BEARING_DATA_DIR).
 
 mod common;
+#[path = "common/par.rs"]
+mod par;
 
 use bearing_monitor::bearing::{Catalog, FaultOrders};
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Diagnosis, Fault, Unit};
@@ -161,6 +163,17 @@ impl Tally {
             }
         }
     }
+
+    fn absorb(&mut self, other: Tally) {
+        self.runs += other.runs;
+        self.right += other.right;
+        self.none += other.none;
+        self.wrong += other.wrong;
+        self.worst_wrong_confidence = self
+            .worst_wrong_confidence
+            .max(other.worst_wrong_confidence);
+        self.wrong_cases.extend(other.wrong_cases);
+    }
 }
 
 /// Segments of each record, the other channels, the other bearing's geometry, other
@@ -172,68 +185,11 @@ impl Tally {
 #[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
 fn robustness_no_confident_wrong_family() {
     let _ = IGNORE;
+    // the records on both cores (47 s on one core before), the table in their order
+    let per_record = par::par_map(&RECORDS, |_, r| robustness_runs(r));
     let mut total = Tally::default();
     let mut wrong_speed = Tally::default();
-    for r in &RECORDS {
-        let mut t = Tally::default();
-        let (x, fs, shaft) = load(r.file, None);
-        let name = r.file.rsplit('/').next().unwrap_or(r.file);
-        t.add(
-            format!("{name} full"),
-            r.truth,
-            &run(&x, fs, shaft, r.bearing),
-        );
-        for seconds in [1.0, 2.0] {
-            let len = (seconds * fs) as usize;
-            for (k, seg) in x.chunks_exact(len).enumerate().take(6) {
-                let d = run(seg, fs, shaft, r.bearing);
-                t.add(format!("{name} {seconds} s segment {k}"), r.truth, &d);
-            }
-        }
-        for ch in ["FE", "BA"] {
-            let rec = read_recording(common::recording_path(r.file)).unwrap();
-            if let Ok(c) = rec.channel(Some(ch)) {
-                let d = run(&c.samples, fs, shaft, r.bearing);
-                t.add(format!("{name} channel {ch}"), r.truth, &d);
-            }
-        }
-        // The other bearing of the rig (fan end, healthy in these records): its geometry
-        // on the same signals must not name a fault (the drive-end fault's lines are
-        // look-alikes for it).
-        if r.bearing == "SKF-6205" {
-            let rec = read_recording(common::recording_path(r.file)).unwrap();
-            for ch in ["DE", "FE"] {
-                if let Ok(c) = rec.channel(Some(ch)) {
-                    let d = run(&c.samples, fs, shaft, "SKF-6203");
-                    let case = format!("{name} channel {ch} as SKF-6203");
-                    let truth = if d.fault == Fault::None {
-                        r.truth
-                    } else {
-                        None
-                    };
-                    t.add(case, truth, &d);
-                }
-            }
-        }
-        // Other speeds: rate and speed scaled together (every frequency scales).
-        for scale in [0.9, 0.95, 1.05, 1.1] {
-            let d = run(&x, fs * scale, shaft * scale, r.bearing);
-            t.add(format!("{name} speed x{scale}"), r.truth, &d);
-        }
-        for factor in [0.90, 0.93, 0.95, 1.05, 1.07, 1.10] {
-            let d = run(&x, fs, shaft * factor, r.bearing);
-            let case = format!("{name} wrong rpm x{factor}");
-            wrong_speed.add(case.clone(), None, &d);
-            t.add(
-                case,
-                if d.fault == Fault::None {
-                    r.truth
-                } else {
-                    None
-                },
-                &d,
-            );
-        }
+    for (name, t, w) in per_record {
         eprintln!(
             "{name:40} runs {:3} right {:3} none {:3} wrong {:3}",
             t.runs, t.right, t.none, t.wrong
@@ -241,11 +197,8 @@ fn robustness_no_confident_wrong_family() {
         for c in &t.wrong_cases {
             eprintln!("    WRONG {c}");
         }
-        total.runs += t.runs;
-        total.right += t.right;
-        total.none += t.none;
-        total.wrong += t.wrong;
-        total.worst_wrong_confidence = total.worst_wrong_confidence.max(t.worst_wrong_confidence);
+        total.absorb(t);
+        wrong_speed.absorb(w);
     }
     eprintln!(
         "TOTAL runs {} right {} none {} wrong {} (worst wrong confidence {:.2}); wrong-speed runs {} named a family {} times",
@@ -268,4 +221,70 @@ fn robustness_no_confident_wrong_family() {
         "a wrong family with confidence {}",
         total.worst_wrong_confidence
     );
+}
+
+/// The robustness runs of one record: its name, the tally of every run and that of the
+/// wrong-speed runs alone.
+fn robustness_runs(r: &Record) -> (String, Tally, Tally) {
+    let mut wrong_speed = Tally::default();
+    let mut t = Tally::default();
+    let (x, fs, shaft) = load(r.file, None);
+    let name = r.file.rsplit('/').next().unwrap_or(r.file);
+    t.add(
+        format!("{name} full"),
+        r.truth,
+        &run(&x, fs, shaft, r.bearing),
+    );
+    for seconds in [1.0, 2.0] {
+        let len = (seconds * fs) as usize;
+        for (k, seg) in x.chunks_exact(len).enumerate().take(6) {
+            let d = run(seg, fs, shaft, r.bearing);
+            t.add(format!("{name} {seconds} s segment {k}"), r.truth, &d);
+        }
+    }
+    for ch in ["FE", "BA"] {
+        let rec = read_recording(common::recording_path(r.file)).unwrap();
+        if let Ok(c) = rec.channel(Some(ch)) {
+            let d = run(&c.samples, fs, shaft, r.bearing);
+            t.add(format!("{name} channel {ch}"), r.truth, &d);
+        }
+    }
+    // The other bearing of the rig (fan end, healthy in these records): its geometry
+    // on the same signals must not name a fault (the drive-end fault's lines are
+    // look-alikes for it).
+    if r.bearing == "SKF-6205" {
+        let rec = read_recording(common::recording_path(r.file)).unwrap();
+        for ch in ["DE", "FE"] {
+            if let Ok(c) = rec.channel(Some(ch)) {
+                let d = run(&c.samples, fs, shaft, "SKF-6203");
+                let case = format!("{name} channel {ch} as SKF-6203");
+                let truth = if d.fault == Fault::None {
+                    r.truth
+                } else {
+                    None
+                };
+                t.add(case, truth, &d);
+            }
+        }
+    }
+    // Other speeds: rate and speed scaled together (every frequency scales).
+    for scale in [0.9, 0.95, 1.05, 1.1] {
+        let d = run(&x, fs * scale, shaft * scale, r.bearing);
+        t.add(format!("{name} speed x{scale}"), r.truth, &d);
+    }
+    for factor in [0.90, 0.93, 0.95, 1.05, 1.07, 1.10] {
+        let d = run(&x, fs, shaft * factor, r.bearing);
+        let case = format!("{name} wrong rpm x{factor}");
+        wrong_speed.add(case.clone(), None, &d);
+        t.add(
+            case,
+            if d.fault == Fault::None {
+                r.truth
+            } else {
+                None
+            },
+            &d,
+        );
+    }
+    (name.to_string(), t, wrong_speed)
 }

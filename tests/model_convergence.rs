@@ -3,8 +3,6 @@
 //! model's default adaptive method (params/model.yaml `integrator_defaults`), and the
 //! article's 1e-3 s step must be shown to be wrong.
 
-use std::sync::OnceLock;
-
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::model::{
     expected_lines, simulate, DefectSpec, IntegrateError, IntegratorConfig, ModelConfig,
@@ -36,19 +34,6 @@ fn bpfi_amplitude(c: &ModelConfig) -> f64 {
         .amplitude
 }
 
-/// The 1 x BPFI amplitude of `model` with fixed-step RK4 at `step_s`. The full model's
-/// 1e-6 s solution (the costliest, the reference of three tests) is computed once for all
-/// of them: the same number each would compute, as the simulation is deterministic.
-fn rk4_amplitude(model: ModelKind, step_s: f64) -> f64 {
-    static FULL_1US: OnceLock<f64> = OnceLock::new();
-    let run = || bpfi_amplitude(&config(model, IntegratorConfig::Rk4 { step_s }));
-    if matches!(model, ModelKind::Full) && step_s == 1e-6 {
-        *FULL_1US.get_or_init(run)
-    } else {
-        run()
-    }
-}
-
 /// `method` with both tolerances divided by `factor`.
 fn tighter(method: IntegratorConfig, factor: f64) -> IntegratorConfig {
     let tighten = |c: StepControl| StepControl {
@@ -69,7 +54,7 @@ fn default_method_converges(model: ModelKind, rk4_step_s: f64) {
     let default = IntegratorConfig::default_for(model);
     let base = bpfi_amplitude(&config(model, default));
     let tight = bpfi_amplitude(&config(model, tighter(default, 10.0)));
-    let rk4 = rk4_amplitude(model, rk4_step_s);
+    let rk4 = bpfi_amplitude(&config(model, IntegratorConfig::Rk4 { step_s: rk4_step_s }));
     eprintln!(
         "{model:?} model, {default:?}: {base:.6e}, 10x tighter {tight:.6e} ({:.3} %), \
          RK4 {rk4_step_s:e} s {rk4:.6e} ({:.3} %)",
@@ -86,8 +71,14 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn full_model_rk4_halving_the_step_changes_1x_bpfi_by_less_than_1_percent() {
-    let coarse = rk4_amplitude(ModelKind::Full, 2e-6);
-    let fine = rk4_amplitude(ModelKind::Full, 1e-6);
+    let coarse = bpfi_amplitude(&config(
+        ModelKind::Full,
+        IntegratorConfig::Rk4 { step_s: 2e-6 },
+    ));
+    let fine = bpfi_amplitude(&config(
+        ModelKind::Full,
+        IntegratorConfig::Rk4 { step_s: 1e-6 },
+    ));
     eprintln!(
         "RK4 2e-6: {coarse:.6e}, 1e-6: {fine:.6e}, change {:.3} %",
         100.0 * rel(coarse, fine)
@@ -113,7 +104,10 @@ fn full_model_dopri5_at_its_tolerances_agrees_with_rk4() {
             .map(IntegratorConfig::Dopri5)
             .expect("a dopri5 default");
     let base = bpfi_amplitude(&config(ModelKind::Full, dopri5));
-    let rk4 = rk4_amplitude(ModelKind::Full, 1e-6);
+    let rk4 = bpfi_amplitude(&config(
+        ModelKind::Full,
+        IntegratorConfig::Rk4 { step_s: 1e-6 },
+    ));
     eprintln!("full model, DOPRI5 {base:.6e}, RK4 1e-6 s {rk4:.6e}");
     assert!(rel(base, rk4) < 0.01);
 }

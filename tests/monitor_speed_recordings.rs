@@ -20,6 +20,8 @@
 //! (see tests/speed_estimate_recordings.rs): its speed is not compared, its verdict is.
 
 mod common;
+#[path = "common/par.rs"]
+mod par;
 
 use bearing_monitor::cli::bag::write;
 use bearing_monitor::cli::replay::settings_of;
@@ -79,7 +81,9 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
         (Vec::new(), Vec::new(), Vec::new());
     let (mut off_hops, mut hops) = (0, 0);
     let mut verdicts_worse = Vec::new();
-    for (i, entry) in entries.iter().enumerate() {
+    // the records' replays on both cores (one after the other: 1 core of 2), the checks
+    // below in the records' order
+    let replayed = par::par_map(&entries, |i, entry| {
         let (channel, bearing) = if entry.path.starts_with("cwru-fe/") {
             ("FE", "SKF-6203")
         } else {
@@ -95,6 +99,9 @@ fn without_a_speed_topic_the_estimate_gives_the_file_speeds_verdict() {
         est_params.extend(["speed_input:=estimate".into(), "nominal_rpm:=1800.0".into()]);
         // no speed topic: the bag's /shaft_speed is not named (and not read with estimate)
         let estimated = replay_bag(&bag, &est_params, "/no_speed_topic");
+        (measured, estimated)
+    });
+    for (entry, (measured, estimated)) in entries.iter().zip(replayed) {
         let last = |r: &Replayed| {
             r.reports
                 .last()
