@@ -72,15 +72,26 @@ pub fn evaluate(
     if cases.is_empty() {
         bail!("{}: no labelled record to evaluate", manifest.display());
     }
+    let results = map_on_threads(&cases, threads, |case| run_case(folder, case, rpm_scale));
+    Ok(Scoreboard::new(results))
+}
+
+/// `f` of every item on `threads` threads (each takes the next item), the results in the
+/// items' order, with a progress bar on stderr.
+pub fn map_on_threads<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
     let next = AtomicUsize::new(0);
-    let results = Mutex::new(Vec::with_capacity(cases.len()));
-    let progress = indicatif::ProgressBar::new(cases.len() as u64);
+    let results = Mutex::new(Vec::with_capacity(items.len()));
+    let progress = indicatif::ProgressBar::new(items.len() as u64);
     std::thread::scope(|s| {
         for _ in 0..threads.max(1) {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(case) = cases.get(i) else { break };
-                let r = run_case(folder, case, rpm_scale);
+                let Some(item) = items.get(i) else { break };
+                let r = f(item);
                 progress.inc(1);
                 if let Ok(mut v) = results.lock() {
                     v.push((i, r));
@@ -91,9 +102,7 @@ pub fn evaluate(
     progress.finish_and_clear();
     let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|(i, _)| *i);
-    Ok(Scoreboard::new(
-        results.into_iter().map(|(_, r)| r).collect(),
-    ))
+    results.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Diagnose `channel` of a recording read once, as catalog bearing `bearing`, at the

@@ -6,8 +6,6 @@
 //! healthy checks hop by hop.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use anyhow::{Context, Result};
 
@@ -23,7 +21,7 @@ use crate::ros::monitor_node::core::MonitorCore;
 use crate::ros::monitor_node::expectations::ExpectationCache;
 use crate::ros::monitor_node::params::MonitorSettings;
 
-use super::evaluate::evaluate;
+use super::evaluate::{evaluate, map_on_threads};
 use super::replay::settings_of;
 
 /// Stamp of the first sample of a play [s] (any fixed epoch: the reports are read back
@@ -170,29 +168,10 @@ pub fn evaluate_monitor(
 ) -> Result<MonitorBoard> {
     let diagnosed = evaluate(manifest, only, threads, 1.0)?;
     let folder = manifest.parent().unwrap_or(Path::new("."));
-    let cases = &diagnosed.results;
-    let next = AtomicUsize::new(0);
-    let results = Mutex::new(Vec::with_capacity(cases.len()));
-    let progress = indicatif::ProgressBar::new(cases.len() as u64);
-    std::thread::scope(|s| {
-        for _ in 0..threads.max(1) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(r) = cases.get(i) else { break };
-                let played = play_case(folder, &r.case, r.verdict, params);
-                progress.inc(1);
-                if let Ok(mut v) = results.lock() {
-                    v.push((i, played));
-                }
-            });
-        }
+    let results = map_on_threads(&diagnosed.results, threads, |r| {
+        play_case(folder, &r.case, r.verdict, params)
     });
-    progress.finish_and_clear();
-    let mut results = results.into_inner().unwrap_or_default();
-    results.sort_by_key(|(i, _)| *i);
-    Ok(MonitorBoard::new(
-        results.into_iter().map(|(_, r)| r).collect(),
-    ))
+    Ok(MonitorBoard::new(results))
 }
 
 /// The board as text: a line per record, the confusion matrix over hops, the figures.

@@ -7,7 +7,7 @@ use super::{Case, CaseKind, Part};
 use crate::diagnosis::Fault;
 use serde::Serialize;
 
-use super::scoreboard::{TRUTH_ROWS, VERDICT_COLUMNS};
+use super::scoreboard::{per_part, TRUTH_ROWS, VERDICT_COLUMNS};
 
 /// A record "holds" a verdict when at least this fraction of its second pass names it.
 pub const HOLD_FRACTION: f64 = 0.9;
@@ -146,13 +146,7 @@ impl MonitorBoard {
                 }
             }
         }
-        let mut parts: Vec<Part> = results.iter().map(|r| r.case.part).collect();
-        parts.sort();
-        parts.dedup();
-        let parts = parts
-            .into_iter()
-            .map(|p| (p, figures(results.iter().filter(move |r| r.case.part == p))))
-            .collect();
+        let parts = per_part(&results, |r| r.case.part, |rs| figures(rs.into_iter()));
         MonitorBoard {
             confusion,
             all: figures(results.iter()),

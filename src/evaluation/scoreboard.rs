@@ -118,6 +118,26 @@ fn figures<'a>(results: impl Iterator<Item = &'a CaseResult> + Clone) -> Figures
     }
 }
 
+/// `figures` of the results of each part of the dev set present, in the parts' order.
+pub fn per_part<R, F>(
+    results: &[R],
+    part: impl Fn(&R) -> Part,
+    figures: impl Fn(Vec<&R>) -> F,
+) -> Vec<(Part, F)> {
+    let mut parts: Vec<Part> = results.iter().map(&part).collect();
+    parts.sort();
+    parts.dedup();
+    parts
+        .into_iter()
+        .map(|p| {
+            (
+                p,
+                figures(results.iter().filter(|r| part(r) == p).collect()),
+            )
+        })
+        .collect()
+}
+
 impl Scoreboard {
     pub fn new(results: Vec<CaseResult>) -> Scoreboard {
         let mut confusion = vec![vec![0usize; VERDICT_COLUMNS.len() + 1]; TRUTH_ROWS.len()];
@@ -131,13 +151,7 @@ impl Scoreboard {
                 .unwrap_or(VERDICT_COLUMNS.len());
             confusion[row][col] += 1;
         }
-        let mut parts: Vec<Part> = results.iter().map(|r| r.case.part).collect();
-        parts.sort();
-        parts.dedup();
-        let parts = parts
-            .into_iter()
-            .map(|p| (p, figures(results.iter().filter(move |r| r.case.part == p))))
-            .collect();
+        let parts = per_part(&results, |r| r.case.part, |rs| figures(rs.into_iter()));
         Scoreboard {
             confusion,
             all: figures(results.iter()),
