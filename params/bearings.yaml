@@ -134,3 +134,17 @@ bearings:
     conformity_outer: 0.53        # 5.883 / 11.1
     diametral_clearance_um: 0.0
     material: bearing_steel
+
+  PRONOSTIA:
+    description: "FEMTO-ST PRONOSTIA test bearing (20 x 32 x 7 mm), IEEE PHM 2012 challenge"
+    source: >-
+      Challenge document, appendix A.1: 13 balls of 3.5 mm, pitch diameter 25.6 mm, contact
+      angle not stated (0 assumed); BPFO 168.3 Hz, BPFI 221.7 Hz at 1800 r/min.
+    balls: 13
+    ball_diameter_mm: 3.5
+    pitch_diameter_mm: 25.6
+    contact_angle_deg: 0.0
+    conformity_inner: 0.52         # assumed (not published)
+    conformity_outer: 0.53         # assumed (not published)
+    diametral_clearance_um: 10.0   # assumed
+    material: bearing_steel

@@ -15,3 +15,4 @@ pub mod io;
 pub mod model;
 pub mod monitor;
 pub mod ros;
+pub mod trend;

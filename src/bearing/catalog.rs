@@ -152,7 +152,7 @@ mod tests {
     #[test]
     fn builtin_catalog_loads_and_has_the_required_ids() {
         let cat = Catalog::builtin();
-        for id in ["SKF-6205", "SKF-6203", "MFPT", "DFM-85"] {
+        for id in ["SKF-6205", "SKF-6203", "MFPT", "DFM-85", "PRONOSTIA"] {
             cat.get(id).unwrap();
         }
         assert!(cat.ids().count() >= 8);
@@ -176,6 +176,15 @@ mod tests {
         let mfpt = FaultOrders::of(Catalog::builtin().get("MFPT").unwrap()).at(25.0);
         assert!((mfpt.bpfo_hz - 81.125).abs() < 0.01, "{}", mfpt.bpfo_hz);
         assert!((mfpt.bpfi_hz - 118.875).abs() < 0.01, "{}", mfpt.bpfi_hz);
+    }
+
+    #[test]
+    fn pronostia_matches_the_challenge_document_at_1800_rpm() {
+        let f = FaultOrders::of(Catalog::builtin().get("PRONOSTIA").unwrap()).at(30.0);
+        assert!((f.bpfo_hz - 168.3).abs() < 0.05, "BPFO {}", f.bpfo_hz);
+        assert!((f.bpfi_hz - 221.7).abs() < 0.05, "BPFI {}", f.bpfi_hz);
+        assert!((f.bsf_hz - 107.7).abs() < 0.05, "BSF {}", f.bsf_hz);
+        assert!((f.ftf_hz - 12.95).abs() < 0.005, "FTF {}", f.ftf_hz);
     }
 
     #[test]

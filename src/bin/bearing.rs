@@ -29,6 +29,8 @@ enum Command {
     Bag(cli::bag::BagCommand),
     /// Run the monitor offline on a bag (deterministic); print or record its reports.
     Replay(cli::replay::ReplayArgs),
+    /// Trend a run to failure: health index, alarm stages, remaining useful life.
+    Trend(cli::trend::TrendArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -46,6 +48,7 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(args) => cli::simulate::run(&args),
         Command::Bag(command) => cli::bag::run(&command),
         Command::Replay(args) => cli::replay::run(&args),
+        Command::Trend(args) => cli::trend::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

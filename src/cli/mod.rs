@@ -12,3 +12,6 @@ pub mod replay;
 pub mod simulate;
 pub mod simulate_plot;
 pub mod speed_estimate;
+pub mod trend;
+mod trend_plot;
+pub mod trend_score;

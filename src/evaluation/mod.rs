@@ -16,6 +16,7 @@
 //! - MFPT: channel `gs`, bearing MFPT, truth = the label.
 
 pub mod manifest;
+pub mod prognosis;
 pub mod scoreboard;
 
 use crate::diagnosis::Fault;

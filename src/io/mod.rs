@@ -16,9 +16,11 @@
 //! - WAV: rate from the header, channels `ch0`, `ch1`..., unit unknown (see [`wav`]).
 //! - CSV: header names, optional time column for the rate, units in brackets (see [`csv`]);
 //!   [`csv::write_csv`] writes files it reads back.
+//! - FEMTO / PRONOSTIA run-to-failure folders of `acc_NNNNN.csv` snapshots: [`femto`].
 
 pub mod csv;
 mod error;
+pub mod femto;
 pub mod mat5;
 mod mat_recording;
 mod recording;

@@ -37,6 +37,20 @@ impl<T: PartialEq + Clone> Latch<T> {
         }
     }
 
+    /// A latch in `state` with `pending` = (candidate, hops it held) as
+    /// [`Latch::pending`] gave it: a stored latch resumed exactly.
+    pub fn resumed(state: T, pending: Option<(T, u32)>) -> Latch<T> {
+        Latch {
+            state,
+            candidate: pending,
+        }
+    }
+
+    /// The candidate holding and its hops, if any.
+    pub fn pending(&self) -> Option<(&T, u32)> {
+        self.candidate.as_ref().map(|(c, n)| (c, *n))
+    }
+
     /// The latched state.
     pub fn state(&self) -> &T {
         &self.state

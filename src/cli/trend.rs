@@ -1,0 +1,279 @@
+//! `bearing trend`: the trend engine over one bearing's folder of FEMTO / PRONOSTIA
+//! snapshots (one JSON line per snapshot and a summary, or a PNG), or with `--score`
+//! the prognosis scoreboard over several whole lives.
+
+use crate::bearing::Catalog;
+use crate::io::femto::{
+    clock_disagreements, FemtoFolder, FEMTO_SAMPLE_RATE_HZ, STANDARD_GRAVITY_M_S2,
+};
+use crate::trend::{
+    indicators, IndicatorBands, Indicators, TrendEngine, TrendPoint, TrendSettings,
+};
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+#[derive(Args, Debug, Clone)]
+pub struct TrendArgs {
+    /// Folder(s) of acc_NNNNN.csv snapshots (one bearing each; several with --score).
+    pub dirs: Vec<PathBuf>,
+    /// Bearing id from the catalog.
+    #[arg(long, default_value = "PRONOSTIA")]
+    pub bearing: String,
+    /// Shaft speed [r/min]. With --score, a folder named BearingC_k takes its PRONOSTIA
+    /// condition's speed (C = 1, 2, 3: 1800, 1650, 1500 r/min) when --rpm is not given.
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// One JSON line per snapshot, then a summary line.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a PNG of the life: indicators, health index, stages, RUL against the truth.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// The failure threshold on the peak acceleration [g] (the PRONOSTIA tests stopped
+    /// when the vibration passed 20 g).
+    #[arg(long, default_value_t = 20.0)]
+    pub failure_peak_g: f64,
+    /// Which accelerometer: both (the worse of the two, indicator by indicator), or one.
+    #[arg(long, value_enum, default_value_t = Axis::Both)]
+    pub axis: Axis,
+    /// The prognosis scoreboard over the folders' whole lives (and cuts of them).
+    #[arg(long)]
+    pub score: bool,
+    /// Worker threads (default: the cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Axis {
+    Both,
+    Horizontal,
+    Vertical,
+}
+
+/// One folder's run: the trend points, in file order, and what the reader noticed.
+#[derive(Debug, Clone)]
+pub struct FolderTrend {
+    pub dir: PathBuf,
+    pub points: Vec<TrendPoint>,
+    /// Snapshots whose clock step disagrees with the nominal 10 s (the clock is not used).
+    pub clock_disagreements: usize,
+    /// Snapshot numbers missing between the first and the last.
+    pub missing_numbers: u64,
+    /// The baseline at the end of the run (`None` if never learned).
+    pub baseline: Option<crate::trend::baseline::Baseline>,
+    pub settings: TrendSettings,
+}
+
+/// The indicators of every snapshot of `dir` (read and computed on `threads` threads),
+/// then the engine over them in file order.
+pub fn trend_folder(
+    dir: &Path,
+    bearing: &str,
+    rpm: f64,
+    axis: Axis,
+    failure_peak_g: f64,
+    threads: usize,
+    show_progress: bool,
+) -> Result<FolderTrend> {
+    if !(rpm.is_finite() && rpm > 0.0) {
+        bail!("--rpm must be a finite speed > 0 r/min, got {rpm}");
+    }
+    if !(failure_peak_g.is_finite() && failure_peak_g > 0.0) {
+        bail!("--failure-peak-g must be > 0 g, got {failure_peak_g}");
+    }
+    let bearing = Catalog::builtin().get(bearing)?;
+    let folder = FemtoFolder::open(dir)?;
+    let n = folder.files.len();
+    let progress = if show_progress {
+        indicatif::ProgressBar::new(n as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let next = AtomicUsize::new(0);
+    type Read = (usize, Result<(Indicators, Option<f64>)>);
+    let results: Mutex<Vec<Read>> = Mutex::new(Vec::with_capacity(n));
+    let bands_cache: Mutex<Option<(usize, IndicatorBands)>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..threads.clamp(1, n) {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= n {
+                    break;
+                }
+                let r = folder
+                    .read(k)
+                    .map_err(anyhow::Error::from)
+                    .and_then(|snap| {
+                        let len = snap.horizontal_g.len();
+                        let bands = {
+                            let mut cache = bands_cache
+                                .lock()
+                                .map_err(|_| anyhow::anyhow!("poisoned"))?;
+                            match *cache {
+                                Some((l, b)) if l == len => b,
+                                _ => {
+                                    let b = IndicatorBands::new(
+                                        bearing,
+                                        rpm,
+                                        FEMTO_SAMPLE_RATE_HZ,
+                                        len,
+                                    )?;
+                                    *cache = Some((len, b));
+                                    b
+                                }
+                            }
+                        };
+                        let of = |g: &[f64]| -> Result<Indicators> {
+                            let a: Vec<f64> = g.iter().map(|v| v * STANDARD_GRAVITY_M_S2).collect();
+                            indicators(&a, &bands)
+                                .with_context(|| format!("{}: indicators", snap.path.display()))
+                        };
+                        let ind = match axis {
+                            Axis::Horizontal => of(&snap.horizontal_g)?,
+                            Axis::Vertical => of(&snap.vertical_g)?,
+                            Axis::Both => of(&snap.horizontal_g)?.worse_of(&of(&snap.vertical_g)?),
+                        };
+                        Ok((ind, snap.clock_s))
+                    });
+                progress.inc(1);
+                if let Ok(mut v) = results.lock() {
+                    v.push((k, r));
+                }
+            });
+        }
+    });
+    progress.finish_and_clear();
+    let mut results = results.into_inner().unwrap_or_default();
+    results.sort_by_key(|(k, _)| *k);
+    let settings = TrendSettings::new(
+        crate::io::femto::FEMTO_SNAPSHOT_SPACING_S,
+        failure_peak_g * STANDARD_GRAVITY_M_S2,
+    );
+    let mut engine = TrendEngine::new(settings)?;
+    let mut points = Vec::with_capacity(n);
+    let mut clocks = Vec::with_capacity(n);
+    for (k, r) in results {
+        let (ind, clock) = r?;
+        let t_s = folder.nominal_t_s(k);
+        let point = engine
+            .push(t_s, &ind)
+            .with_context(|| format!("{}: snapshot {k}", folder.files[k].1.display()))?;
+        points.push(point);
+        clocks.push((folder.files[k].0, clock));
+    }
+    Ok(FolderTrend {
+        dir: dir.to_path_buf(),
+        points,
+        clock_disagreements: clock_disagreements(&clocks),
+        missing_numbers: folder.missing_numbers(),
+        baseline: engine.state().baseline.clone(),
+        settings,
+    })
+}
+
+/// The JSON line of one point: `null` where not yet known.
+pub fn point_json(p: &TrendPoint) -> serde_json::Value {
+    json!({
+        "t_s": p.t_s,
+        "health_index": p.health_index,
+        "alarm": p.alarm.name(),
+        "rul_s": p.rul.rul_s,
+        "rul_low_s": p.rul.low_s,
+        "rul_high_s": p.rul.high_s,
+    })
+}
+
+/// The summary line: the stages' first times and the RUL made at the last point.
+pub fn summary_json(points: &[TrendPoint]) -> serde_json::Value {
+    let first = |stage| points.iter().find(|p| p.alarm >= stage).map(|p| p.t_s);
+    let last = points.last();
+    json!({"summary": {
+        "snapshots": points.len(),
+        "end_s": last.map(|p| p.t_s),
+        "first_alert_s": first(crate::trend::AlarmStage::Alert),
+        "first_danger_s": first(crate::trend::AlarmStage::Danger),
+        "rul_s": last.and_then(|p| p.rul.rul_s),
+        "rul_low_s": last.and_then(|p| p.rul.low_s),
+        "rul_high_s": last.and_then(|p| p.rul.high_s),
+    }})
+}
+
+/// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
+pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
+    let name = dir.file_name()?.to_str()?;
+    let condition = name.strip_prefix("Bearing")?.split('_').next()?;
+    match condition {
+        "1" => Some(1800.0),
+        "2" => Some(1650.0),
+        "3" => Some(1500.0),
+        _ => None,
+    }
+}
+
+pub fn run(args: &TrendArgs) -> Result<()> {
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if args.score {
+        return super::trend_score::run(args, threads);
+    }
+    let [dir] = args.dirs.as_slice() else {
+        bail!("give one folder of snapshots (several only with --score)");
+    };
+    let rpm = args
+        .rpm
+        .context("--rpm is needed (the shaft speed in r/min, e.g. 1800)")?;
+    let run = trend_folder(
+        dir,
+        &args.bearing,
+        rpm,
+        args.axis,
+        args.failure_peak_g,
+        threads,
+        true,
+    )?;
+    if run.clock_disagreements > 0 || run.missing_numbers > 0 {
+        eprintln!(
+            "note: {}: {} snapshot clock steps disagree with the nominal 10 s, {} snapshot numbers missing; times follow the file numbers",
+            dir.display(),
+            run.clock_disagreements,
+            run.missing_numbers
+        );
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{}  ({}, {rpm} r/min)", dir.display(), args.bearing);
+        let ctx = super::trend_plot::PlotContext {
+            title: &title,
+            baseline: run.baseline.as_ref(),
+            failure_peak_g: args.failure_peak_g,
+            alert_health_index: run.settings.alert_health_index,
+        };
+        super::trend_plot::plot(path, &ctx, &run.points)?;
+    }
+    let summary = summary_json(&run.points);
+    if args.json {
+        for p in &run.points {
+            println!("{}", point_json(p));
+        }
+        println!("{summary}");
+    } else {
+        let s = &summary["summary"];
+        println!(
+            "{}: {} snapshots, end {} s; first alert {} s, first danger {} s; RUL at the last snapshot {} s [{} .. {}]",
+            dir.display(),
+            s["snapshots"],
+            s["end_s"],
+            s["first_alert_s"],
+            s["first_danger_s"],
+            s["rul_s"],
+            s["rul_low_s"],
+            s["rul_high_s"]
+        );
+    }
+    Ok(())
+}
