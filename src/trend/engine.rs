@@ -12,13 +12,16 @@
 //!    minutes is outvoted, and a slow degradation is never learned as healthy);
 //! 3. z-scores -> health index ([`super::health`]) -> the point's verdict: `alert` when
 //!    the health index reaches `alert_health_index`; `danger` when, on top, failure is
-//!    near: the RMS stands `danger_rms_ratio` x its baseline, or the model gives a 5 %
-//!    chance of failure within `danger_horizon_s`; the verdict goes through the stage
-//!    latch (raise after `raise_points`, clear after `clear_points`);
-//! 4. the remaining life: while `ok`, the population prior (the growth a typical life
-//!    of `prior_life_s` needs to take the baseline peak to the failure threshold,
-//!    conditioned on survival so far); from the alert on, the exponential model fitted
-//!    to the smoothed peak since the alert ([`super::degradation`]).
+//!    near: the RMS stands `danger_rms_ratio` x its baseline, or the model, fitted to at
+//!    least `danger_min_model_points` since the alert and with the peak within
+//!    `danger_extrapolation_ratio` of the threshold, gives `danger_probability` of
+//!    failure within `danger_horizon_s`; the verdict goes through the stage latch
+//!    (raise after `raise_points`, clear after `clear_points`);
+//! 4. the remaining life: the population prior (the growth a typical life of
+//!    `prior_life_s` needs to take the baseline peak to the failure threshold,
+//!    conditioned on survival so far); from the alert on, the earlier of that and the
+//!    exponential model fitted to the smoothed window peak since the alert
+//!    ([`super::degradation`]).
 
 use super::baseline::{median, Baseline};
 use super::degradation::{ExponentialDegradation, ExponentialPrior, RulEstimate};
@@ -30,9 +33,8 @@ use crate::monitor::alarm::Hysteresis;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
-/// Index of the RMS and the peak in [`Indicators::values`].
+/// Index of the RMS in [`Indicators::values`].
 const RMS: usize = 0;
-const PEAK: usize = 1;
 
 /// Everything the engine is told. Times in s, accelerations in m/s^2, rates per s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,6 +47,14 @@ pub struct TrendSettings {
     pub alert_health_index: f64,
     pub danger_rms_ratio: f64,
     pub danger_horizon_s: f64,
+    /// Probability of failure within `danger_horizon_s` that makes an alert a danger.
+    pub danger_probability: f64,
+    /// Points the model must have seen since the alert before it can call a danger (its
+    /// prior alone is the population's, not this bearing's).
+    pub danger_min_model_points: usize,
+    /// The model calls a danger only once the window peak is within this factor of the
+    /// failure threshold: an exponential extrapolated over more is a guess.
+    pub danger_extrapolation_ratio: f64,
     pub raise_points: u32,
     pub clear_points: u32,
     /// The failure threshold on the peak acceleration [m/s^2].
@@ -69,12 +79,15 @@ impl TrendSettings {
             baseline_min_points: 30,
             baseline_max_points: 180,
             alert_health_index: 4.0,
-            danger_rms_ratio: 3.0,
+            danger_rms_ratio: 4.0,
             danger_horizon_s: 1800.0,
+            danger_probability: 0.5,
+            danger_min_model_points: 30,
+            danger_extrapolation_ratio: 4.0,
             raise_points: 3,
             clear_points: 30,
             failure_peak_m_s2,
-            prior_life_s: 7970.0,
+            prior_life_s: 8340.0,
             prior_life_spread: 0.5,
             onset_growth_per_s: (1e-3, 1e-3),
             min_model_noise: 0.2,
@@ -90,6 +103,9 @@ impl TrendSettings {
             && pos(self.alert_health_index)
             && pos(self.danger_rms_ratio)
             && pos(self.danger_horizon_s)
+            && self.danger_probability > 0.0
+            && self.danger_probability < 1.0
+            && self.danger_extrapolation_ratio >= 1.0
             && pos(self.failure_peak_m_s2)
             && pos(self.prior_life_s)
             && pos(self.prior_life_spread)
@@ -132,9 +148,15 @@ pub struct EngineState {
     pub last_t_s: Option<f64>,
     /// The last points' indicator values (smoothing window).
     pub recent: VecDeque<[f64; INDICATOR_COUNT]>,
+    /// The last points' window peaks [m/s^2] (smoothing window).
+    pub recent_peaks: VecDeque<f64>,
     /// Healthy points the baseline is learned from (until frozen).
     pub learning: Vec<[f64; INDICATOR_COUNT]>,
+    /// Their smoothed window peaks [m/s^2].
+    pub learning_peaks: Vec<f64>,
     pub baseline: Option<Baseline>,
+    /// The baseline's median window peak [m/s^2].
+    pub baseline_peak_m_s2: Option<f64>,
     pub baseline_frozen: bool,
     pub stage: AlarmStage,
     /// The stage the latch is counting towards and its points so far.
@@ -160,8 +182,11 @@ impl TrendEngine {
             state: EngineState {
                 last_t_s: None,
                 recent: VecDeque::new(),
+                recent_peaks: VecDeque::new(),
                 learning: Vec::new(),
+                learning_peaks: Vec::new(),
                 baseline: None,
+                baseline_peak_m_s2: None,
                 baseline_frozen: false,
                 stage: AlarmStage::Ok,
                 pending: None,
@@ -204,9 +229,14 @@ impl TrendEngine {
         let st = &mut self.state;
         st.last_t_s = Some(t_s);
         st.recent.push_back(values);
+        st.recent_peaks.push_back(indicators.peak_m_s2);
         while st.recent.len() > s.smoothing_points {
             st.recent.pop_front();
         }
+        while st.recent_peaks.len() > s.smoothing_points {
+            st.recent_peaks.pop_front();
+        }
+        let peak = median(&mut st.recent_peaks.iter().copied().collect::<Vec<_>>());
         let smoothed: [f64; INDICATOR_COUNT] = std::array::from_fn(|i| {
             let mut column: Vec<f64> = st.recent.iter().map(|v| v[i]).collect();
             median(&mut column)
@@ -221,18 +251,21 @@ impl TrendEngine {
         // learn while healthy
         if !st.baseline_frozen && st.stage == AlarmStage::Ok && !alerting {
             st.learning.push(smoothed);
+            st.learning_peaks.push(peak);
             if st.learning.len() >= s.baseline_min_points {
                 st.baseline = Some(Baseline::learn(&st.learning)?);
+                st.baseline_peak_m_s2 = Some(median(&mut st.learning_peaks.clone()));
             }
             if st.learning.len() >= s.baseline_max_points {
                 st.baseline_frozen = true;
                 st.learning = Vec::new();
+                st.learning_peaks = Vec::new();
             }
         }
 
         // the model follows the smoothed peak from the alert on
         if let Some(model) = &mut st.model {
-            model.observe(t_s, smoothed[PEAK])?;
+            model.observe(t_s, peak)?;
         }
         let danger = alerting && {
             let rms_ratio = st
@@ -240,8 +273,10 @@ impl TrendEngine {
                 .as_ref()
                 .map_or(0.0, |b| smoothed[RMS] / b.level(RMS));
             let near = st.model.as_ref().is_some_and(|m| {
-                m.failure_probability(t_s + s.danger_horizon_s, s.failure_peak_m_s2)
-                    >= super::degradation::RUL_LOW_QUANTILE
+                m.points() >= s.danger_min_model_points
+                    && peak * s.danger_extrapolation_ratio >= s.failure_peak_m_s2
+                    && m.failure_probability(t_s + s.danger_horizon_s, s.failure_peak_m_s2)
+                        >= s.danger_probability
             });
             rms_ratio >= s.danger_rms_ratio || near
         };
@@ -256,34 +291,28 @@ impl TrendEngine {
         st.stage = self.latch.update(seen);
         st.pending = self.latch.pending();
         if before == AlarmStage::Ok && st.stage > AlarmStage::Ok {
-            let noise = st
-                .baseline
-                .as_ref()
-                .map_or(s.min_model_noise, |b| b.log_scatter[PEAK])
-                .max(s.min_model_noise);
+            let noise = s.min_model_noise;
             let prior = ExponentialPrior {
-                log_theta_mean: smoothed[PEAK].ln(),
+                log_theta_mean: peak.ln(),
                 log_theta_sd: noise,
                 beta_mean_per_s: s.onset_growth_per_s.0,
                 beta_sd_per_s: s.onset_growth_per_s.1,
                 noise_sd: noise,
             };
             let mut model = ExponentialDegradation::new(prior, 0.0, t_s)?;
-            model.observe(t_s, smoothed[PEAK])?;
+            model.observe(t_s, peak)?;
             st.model = Some(model);
         } else if st.stage == AlarmStage::Ok {
             st.model = None;
         }
 
+        // the population's estimate at this age, and the bearing's own trend once it
+        // degrades: the earlier of the two, quantile by quantile
+        let level = st.baseline_peak_m_s2.unwrap_or(peak);
+        let population = healthy_prior(&s, level)?.rul(t_s, s.failure_peak_m_s2, s.spacing_s);
         let rul = match &st.model {
-            Some(m) => m.rul(t_s, s.failure_peak_m_s2, s.spacing_s),
-            None => {
-                let peak = st
-                    .baseline
-                    .as_ref()
-                    .map_or(smoothed[PEAK], |b| b.level(PEAK));
-                healthy_prior(&s, peak)?.rul(t_s, s.failure_peak_m_s2, s.spacing_s)
-            }
+            Some(m) => earlier(population, m.rul(t_s, s.failure_peak_m_s2, s.spacing_s)),
+            None => population,
         };
         Ok(TrendPoint {
             t_s,
@@ -294,6 +323,19 @@ impl TrendEngine {
             alarm: st.stage,
             rul,
         })
+    }
+}
+
+/// Quantile by quantile, the earlier of two estimates (`None` is never).
+fn earlier(a: RulEstimate, b: RulEstimate) -> RulEstimate {
+    let min = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, y) => x.or(y),
+    };
+    RulEstimate {
+        rul_s: min(a.rul_s, b.rul_s),
+        low_s: min(a.low_s, b.low_s),
+        high_s: min(a.high_s, b.high_s),
     }
 }
 
@@ -336,11 +378,12 @@ mod tests {
                 let ind = Indicators {
                     rms_m_s2: 3.0 * wobble * g,
                     peak_m_s2: 10.0 * wobble * g * shock,
+                    block_peak_m_s2: 8.0 * wobble * g,
                     crest_factor: 3.3 * wobble * shock,
                     kurtosis: 3.0 * wobble * shock * shock,
                     velocity_rms_m_s: 1e-3 * wobble * g,
                     high_frequency_rms_m_s2: 1.0 * wobble * g,
-                    envelope_rms_m_s2: 0.5 * wobble * g,
+                    demodulation_rms_m_s2: 0.5 * wobble * g,
                     family_lines_m2_s4: None,
                 };
                 (t, ind)

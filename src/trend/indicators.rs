@@ -1,7 +1,15 @@
 //! Condition indicators of one analysed window or snapshot: the overall levels (from
-//! [`crate::dsp::levels`]), the RMS of a high-frequency band, the RMS of the demodulated
-//! band's envelope lines, and the fault-family line amplitudes where the resolution
-//! allows.
+//! [`crate::dsp::levels`]), the RMS of a high-frequency band and of the demodulation
+//! band, and the fault-family line amplitudes where the resolution allows.
+//!
+//! Shocks: runs to failure show isolated transients (one ringing of ~0.4 ms in a 0.1 s
+//! snapshot, 10-30 g, in bursts over minutes that then settle: PRONOSTIA Bearing1_2 has
+//! hundreds) that are not the bearing's wear, whose impacts repeat at the fault
+//! frequencies, every few ms. So the indicators the health index reads are taken in
+//! [`BLOCKS`] equal blocks of the window and the median over the blocks is kept: one
+//! transient moves one block, a repeating impact moves all. The peak, the kurtosis and
+//! the two band levels are such block medians; the window's own peak is kept too
+//! (`peak_m_s2`: the failure threshold is on it).
 //!
 //! Resolution: a window of T seconds has 1/T Hz bins. The family lines are read only when
 //! BPFO and BPFI both lie [`RESOLVED_BINS`] bins from the nearest shaft harmonic (the
@@ -10,14 +18,22 @@
 //! family lines are `None`: the degradation is followed by the broadband indicators.
 
 use crate::bearing::{fault_frequencies, Bearing};
-use crate::dsp::envelope::{envelope_spectrum, lowest_band_edge, squared_envelope};
-use crate::dsp::{bandpass, fit_band, overall_levels, rms, tone_amplitudes, DspError};
+use crate::dsp::envelope::{lowest_band_edge, squared_envelope};
+use crate::dsp::{
+    bandpass, fit_band, overall_levels, plain_kurtosis, rms, tone_amplitudes, DspError,
+};
 use crate::monitor::window_length::RESOLVED_BINS;
 use serde::{Deserialize, Serialize};
 
-/// Highest envelope line summed into the demodulation indicator, in multiples of the
-/// highest fault fundamental (three harmonics of BPFI).
+/// Highest envelope line a diagnosis reads, in multiples of the highest fault
+/// fundamental (three harmonics of BPFI): the demodulation band starts at 3 x it.
 pub const ENVELOPE_HARMONICS: f64 = 3.5;
+/// Blocks a window is cut into for the shock-robust indicators: 10 blocks of 10 ms in
+/// a PRONOSTIA snapshot, each longer than the period of a race fault at these speeds
+/// (BPFO 140-170 Hz: 6-7 ms).
+pub const BLOCKS: usize = 10;
+/// The largest blocks left out of the block means: a shock straddles at most two.
+pub const TRIMMED_BLOCKS: usize = 2;
 /// Upper edge of the high-frequency band [Hz]: the accelerometers such rigs carry are
 /// flat (+-5 %) to about 10 kHz; above, the level says more about the mounting.
 pub const HIGH_FREQUENCY_TOP_HZ: f64 = 10_000.0;
@@ -32,7 +48,7 @@ pub struct IndicatorBands {
     /// Demodulation band: from 3 x the highest envelope line summed (the diagnosis's
     /// lowest band edge) to 0.49 fs [Hz].
     pub demodulation_hz: (f64, f64),
-    /// Envelope lines summed: from half the shaft speed to this [Hz].
+    /// Highest envelope line of interest [Hz].
     pub envelope_top_hz: f64,
     /// BPFO, BPFI, 2 x BSF, FTF [Hz] when the window resolves them, else `None`.
     pub family_lines_hz: Option<[f64; 4]>,
@@ -74,18 +90,23 @@ impl IndicatorBands {
 /// The indicators of one window. Accelerations in m/s^2, velocity in m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Indicators {
+    /// Median over the blocks of each block's RMS [m/s^2] (the window's own RMS rises
+    /// with a shock's energy).
     pub rms_m_s2: f64,
+    /// The window's largest |a - mean| [m/s^2] (what a failure threshold is set on).
     pub peak_m_s2: f64,
+    /// Median over the blocks of each block's largest |a - mean| [m/s^2].
+    pub block_peak_m_s2: f64,
+    /// block_peak / rms (both block medians).
     pub crest_factor: f64,
-    /// Plain kurtosis (3 for Gaussian noise).
+    /// Median over the blocks of each block's plain kurtosis (3 for Gaussian noise).
     pub kurtosis: f64,
     /// Velocity RMS, ISO 10-1000 Hz [m/s].
     pub velocity_rms_m_s: f64,
-    /// RMS of the high-frequency band [m/s^2].
+    /// Median over the blocks of the high-frequency band's RMS [m/s^2].
     pub high_frequency_rms_m_s2: f64,
-    /// Square root of the RMS of the squared envelope's lines from f_r/2 to the envelope
-    /// top (the modulation the impacts put on the demodulation band) [m/s^2].
-    pub envelope_rms_m_s2: f64,
+    /// Median over the blocks of the demodulation band's RMS [m/s^2].
+    pub demodulation_rms_m_s2: f64,
     /// Squared-envelope amplitudes at BPFO, BPFI, 2 x BSF, FTF [(m/s^2)^2], where the
     /// window resolves them.
     pub family_lines_m2_s4: Option<[f64; 4]>,
@@ -96,12 +117,12 @@ pub const INDICATOR_COUNT: usize = 7;
 /// Their names, in the order of [`Indicators::values`].
 pub const INDICATOR_NAMES: [&str; INDICATOR_COUNT] = [
     "rms",
-    "peak",
+    "block_peak",
     "crest_factor",
     "kurtosis",
     "velocity_rms",
     "high_frequency_rms",
-    "envelope_rms",
+    "demodulation_rms",
 ];
 
 impl Indicators {
@@ -109,12 +130,12 @@ impl Indicators {
     pub fn values(&self) -> [f64; INDICATOR_COUNT] {
         [
             self.rms_m_s2,
-            self.peak_m_s2,
+            self.block_peak_m_s2,
             self.crest_factor,
             self.kurtosis,
             self.velocity_rms_m_s,
             self.high_frequency_rms_m_s2,
-            self.envelope_rms_m_s2,
+            self.demodulation_rms_m_s2,
         ]
     }
 
@@ -128,13 +149,14 @@ impl Indicators {
         Indicators {
             rms_m_s2: self.rms_m_s2.max(other.rms_m_s2),
             peak_m_s2: self.peak_m_s2.max(other.peak_m_s2),
+            block_peak_m_s2: self.block_peak_m_s2.max(other.block_peak_m_s2),
             crest_factor: self.crest_factor.max(other.crest_factor),
             kurtosis: self.kurtosis.max(other.kurtosis),
             velocity_rms_m_s: self.velocity_rms_m_s.max(other.velocity_rms_m_s),
             high_frequency_rms_m_s2: self
                 .high_frequency_rms_m_s2
                 .max(other.high_frequency_rms_m_s2),
-            envelope_rms_m_s2: self.envelope_rms_m_s2.max(other.envelope_rms_m_s2),
+            demodulation_rms_m_s2: self.demodulation_rms_m_s2.max(other.demodulation_rms_m_s2),
             family_lines_m2_s4: lines,
         }
     }
@@ -144,29 +166,46 @@ impl Indicators {
 pub fn indicators(accel_m_s2: &[f64], bands: &IndicatorBands) -> Result<Indicators, DspError> {
     let fs = bands.fs_hz;
     let levels = overall_levels(accel_m_s2, fs)?;
+    let mean = accel_m_s2.iter().sum::<f64>() / accel_m_s2.len() as f64;
     let high = bandpass(accel_m_s2, fs, bands.high_frequency_hz)?;
-    let envelope = envelope_spectrum(accel_m_s2, fs, bands.demodulation_hz)?;
-    let lines = envelope.bins_in(0.5 * bands.shaft_hz, bands.envelope_top_hz);
-    // amplitude a of a line -> its mean square a^2 / 2
-    let mean_square: f64 = envelope.values[lines].iter().map(|a| 0.5 * a * a).sum();
+    let demodulation = bandpass(accel_m_s2, fs, bands.demodulation_hz)?;
+    let block_len = (accel_m_s2.len() / BLOCKS).max(4);
+    let block_mean = |signal: &[f64], stat: &dyn Fn(&[f64]) -> f64| {
+        let mut v: Vec<f64> = signal.chunks_exact(block_len).map(stat).collect();
+        if v.len() <= TRIMMED_BLOCKS {
+            return stat(signal);
+        }
+        v.sort_by(f64::total_cmp);
+        let kept = &v[..v.len() - TRIMMED_BLOCKS];
+        kept.iter().sum::<f64>() / kept.len() as f64
+    };
+    let block_peak = block_mean(accel_m_s2, &|b: &[f64]| {
+        b.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max)
+    });
+    let rms_all = block_mean(accel_m_s2, &rms);
     let family_lines_m2_s4 = match bands.family_lines_hz {
         Some(hz) => {
             let env = squared_envelope(accel_m_s2, fs, bands.demodulation_hz)?;
-            let mean = env.iter().sum::<f64>() / env.len() as f64;
-            let ac: Vec<f64> = env.iter().map(|e| e - mean).collect();
+            let env_mean = env.iter().sum::<f64>() / env.len() as f64;
+            let ac: Vec<f64> = env.iter().map(|e| e - env_mean).collect();
             let a = tone_amplitudes(&ac, fs, &hz);
             Some(std::array::from_fn(|i| a[i]))
         }
         None => None,
     };
     Ok(Indicators {
-        rms_m_s2: levels.acceleration_rms_m_s2,
+        rms_m_s2: rms_all,
         peak_m_s2: levels.acceleration_peak_m_s2,
-        crest_factor: levels.crest_factor,
-        kurtosis: levels.plain_kurtosis,
+        block_peak_m_s2: block_peak,
+        crest_factor: if rms_all > 0.0 {
+            block_peak / rms_all
+        } else {
+            0.0
+        },
+        kurtosis: block_mean(accel_m_s2, &plain_kurtosis),
         velocity_rms_m_s: levels.velocity_rms_m_s,
-        high_frequency_rms_m_s2: rms(&high),
-        envelope_rms_m_s2: mean_square.sqrt().sqrt(),
+        high_frequency_rms_m_s2: block_mean(&high, &rms),
+        demodulation_rms_m_s2: block_mean(&demodulation, &rms),
         family_lines_m2_s4,
     })
 }
@@ -190,6 +229,27 @@ mod tests {
         assert!((hz[0] / 30.0 - 3.5848).abs() < 1e-3, "{hz:?}");
         assert_eq!(snapshot.high_frequency_hz, (6_400.0, 10_000.0));
         assert!(snapshot.demodulation_hz.0 >= 3.0 * snapshot.envelope_top_hz);
+    }
+
+    #[test]
+    fn one_shock_moves_the_window_peak_not_the_block_indicators() {
+        let (fs, n) = (25_600.0, 2560);
+        let b = bands("PRONOSTIA", 1800.0, fs, n);
+        let noise = white_noise(n, 3.0, 4);
+        let mut shocked = noise.clone();
+        for i in 0..10 {
+            shocked[1200 + i] +=
+                150.0 * (-(i as f64) / 3.0).exp() * if i % 2 == 0 { 1.0 } else { -1.0 };
+        }
+        let a = indicators(&noise, &b).unwrap();
+        let c = indicators(&shocked, &b).unwrap();
+        assert!(c.peak_m_s2 > 10.0 * a.peak_m_s2 / 3.0);
+        for (x, y) in a.values().iter().zip(c.values()) {
+            // the RMS and the velocity see its energy a little; the block medians not
+            assert!((y / x - 1.0).abs() < 0.3, "{a:?} {c:?}");
+        }
+        assert_eq!(a.kurtosis, c.kurtosis);
+        assert_eq!(a.high_frequency_rms_m_s2 > 0.0, true);
     }
 
     #[test]
@@ -226,9 +286,10 @@ mod tests {
         let c = indicators(&impacts, &b).unwrap();
         assert!(c.kurtosis > 1.5 * a.kurtosis);
         assert!(
-            c.envelope_rms_m_s2 > 1.5 * a.envelope_rms_m_s2,
+            c.demodulation_rms_m_s2 > 1.2 * a.demodulation_rms_m_s2,
             "{c:?} {a:?}"
         );
+        assert!(c.block_peak_m_s2 > 1.5 * a.block_peak_m_s2, "{c:?} {a:?}");
         let worse = a.worse_of(&c);
         assert_eq!(worse.kurtosis, c.kurtosis);
         assert_eq!(worse.rms_m_s2, a.rms_m_s2.max(c.rms_m_s2));
