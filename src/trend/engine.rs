@@ -431,7 +431,7 @@ mod tests {
     #[test]
     fn bad_points_are_errors_not_panics() {
         let mut e = TrendEngine::new(settings()).unwrap();
-        let (t, ind) = life(10.0, 1e9, 2e9, 1.0)[0];
+        let (t, ind) = life(10.0, 1000.0, 2000.0, 196.133)[0];
         e.push(t, &ind).unwrap();
         assert!(matches!(
             e.push(t, &ind),

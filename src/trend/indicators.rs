@@ -6,10 +6,12 @@
 //! snapshot, 10-30 g, in bursts over minutes that then settle: PRONOSTIA Bearing1_2 has
 //! hundreds) that are not the bearing's wear, whose impacts repeat at the fault
 //! frequencies, every few ms. So the indicators the health index reads are taken in
-//! [`BLOCKS`] equal blocks of the window and the median over the blocks is kept: one
-//! transient moves one block, a repeating impact moves all. The peak, the kurtosis and
-//! the two band levels are such block medians; the window's own peak is kept too
-//! (`peak_m_s2`: the failure threshold is on it).
+//! [`BLOCKS`] equal blocks of the window, and the mean over the blocks without the
+//! [`TRIMMED_BLOCKS`] largest is kept: one transient moves one or two blocks, a
+//! repeating impact moves them all. The RMS, the peak, the kurtosis and the two band
+//! levels are such trimmed block means; the window's own peak is kept too (`peak_m_s2`:
+//! the failure threshold is on it); the velocity, whose band starts at 10 Hz, is the
+//! window's.
 //!
 //! Resolution: a window of T seconds has 1/T Hz bins. The family lines are read only when
 //! BPFO and BPFI both lie [`RESOLVED_BINS`] bins from the nearest shaft harmonic (the
@@ -90,22 +92,22 @@ impl IndicatorBands {
 /// The indicators of one window. Accelerations in m/s^2, velocity in m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Indicators {
-    /// Median over the blocks of each block's RMS [m/s^2] (the window's own RMS rises
+    /// Trimmed mean over the blocks of each block's RMS [m/s^2] (the window's own RMS rises
     /// with a shock's energy).
     pub rms_m_s2: f64,
     /// The window's largest |a - mean| [m/s^2] (what a failure threshold is set on).
     pub peak_m_s2: f64,
-    /// Median over the blocks of each block's largest |a - mean| [m/s^2].
+    /// Trimmed mean over the blocks of each block's largest |a - mean| [m/s^2].
     pub block_peak_m_s2: f64,
-    /// block_peak / rms (both block medians).
+    /// block_peak / rms (both trimmed block means).
     pub crest_factor: f64,
-    /// Median over the blocks of each block's plain kurtosis (3 for Gaussian noise).
+    /// Trimmed mean over the blocks of each block's plain kurtosis (3 for Gaussian noise).
     pub kurtosis: f64,
     /// Velocity RMS, ISO 10-1000 Hz [m/s].
     pub velocity_rms_m_s: f64,
-    /// Median over the blocks of the high-frequency band's RMS [m/s^2].
+    /// Trimmed mean over the blocks of the high-frequency band's RMS [m/s^2].
     pub high_frequency_rms_m_s2: f64,
-    /// Median over the blocks of the demodulation band's RMS [m/s^2].
+    /// Trimmed mean over the blocks of the demodulation band's RMS [m/s^2].
     pub demodulation_rms_m_s2: f64,
     /// Squared-envelope amplitudes at BPFO, BPFI, 2 x BSF, FTF [(m/s^2)^2], where the
     /// window resolves them.
@@ -170,7 +172,7 @@ pub fn indicators(accel_m_s2: &[f64], bands: &IndicatorBands) -> Result<Indicato
     let high = bandpass(accel_m_s2, fs, bands.high_frequency_hz)?;
     let demodulation = bandpass(accel_m_s2, fs, bands.demodulation_hz)?;
     let block_len = (accel_m_s2.len() / BLOCKS).max(4);
-    let block_mean = |signal: &[f64], stat: &dyn Fn(&[f64]) -> f64| {
+    let trimmed_block_mean = |signal: &[f64], stat: &dyn Fn(&[f64]) -> f64| {
         let mut v: Vec<f64> = signal.chunks_exact(block_len).map(stat).collect();
         if v.len() <= TRIMMED_BLOCKS {
             return stat(signal);
@@ -179,10 +181,10 @@ pub fn indicators(accel_m_s2: &[f64], bands: &IndicatorBands) -> Result<Indicato
         let kept = &v[..v.len() - TRIMMED_BLOCKS];
         kept.iter().sum::<f64>() / kept.len() as f64
     };
-    let block_peak = block_mean(accel_m_s2, &|b: &[f64]| {
+    let block_peak = trimmed_block_mean(accel_m_s2, &|b: &[f64]| {
         b.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max)
     });
-    let rms_all = block_mean(accel_m_s2, &rms);
+    let rms_all = trimmed_block_mean(accel_m_s2, &rms);
     let family_lines_m2_s4 = match bands.family_lines_hz {
         Some(hz) => {
             let env = squared_envelope(accel_m_s2, fs, bands.demodulation_hz)?;
@@ -202,10 +204,10 @@ pub fn indicators(accel_m_s2: &[f64], bands: &IndicatorBands) -> Result<Indicato
         } else {
             0.0
         },
-        kurtosis: block_mean(accel_m_s2, &plain_kurtosis),
+        kurtosis: trimmed_block_mean(accel_m_s2, &plain_kurtosis),
         velocity_rms_m_s: levels.velocity_rms_m_s,
-        high_frequency_rms_m_s2: block_mean(&high, &rms),
-        demodulation_rms_m_s2: block_mean(&demodulation, &rms),
+        high_frequency_rms_m_s2: trimmed_block_mean(&high, &rms),
+        demodulation_rms_m_s2: trimmed_block_mean(&demodulation, &rms),
         family_lines_m2_s4,
     })
 }
@@ -244,12 +246,14 @@ mod tests {
         let a = indicators(&noise, &b).unwrap();
         let c = indicators(&shocked, &b).unwrap();
         assert!(c.peak_m_s2 > 10.0 * a.peak_m_s2 / 3.0);
-        for (x, y) in a.values().iter().zip(c.values()) {
-            // the RMS and the velocity see its energy a little; the block medians not
-            assert!((y / x - 1.0).abs() < 0.3, "{a:?} {c:?}");
+        for (k, (x, y)) in a.values().iter().zip(c.values()).enumerate() {
+            if k == 4 {
+                // the velocity is the whole window's: a shock's 10-1000 Hz part shows
+                continue;
+            }
+            // the trimmed block means leave the shock's blocks out
+            assert!((y / x - 1.0).abs() < 0.05, "{a:?} {c:?}");
         }
-        assert_eq!(a.kurtosis, c.kurtosis);
-        assert_eq!(a.high_frequency_rms_m_s2 > 0.0, true);
     }
 
     #[test]
