@@ -8,7 +8,7 @@
 
 mod common;
 
-use bearing_monitor::cli::trend::{point_json, summary_json, trend_folder, Axis};
+use bearing_monitor::cli::trend::{point_line, summary_line, trend_folder, Axis};
 use bearing_monitor::cli::trend_score::score_folders;
 use bearing_monitor::dsp::synthetic::white_noise;
 use common::TempDir;
@@ -43,14 +43,9 @@ fn json_lines_have_the_issues_fields_and_a_growing_life_ends_in_danger() {
     write_life(&tmp.0, 300);
     let run = trend_folder(&tmp.0, "PRONOSTIA", 1800.0, Axis::Both, 20.0, 2, false).unwrap();
     assert_eq!(run.points.len(), 300);
-    let first = point_json(&run.points[0]);
-    let keys: Vec<&str> = first
-        .as_object()
-        .unwrap()
-        .keys()
-        .map(|k| k.as_str())
-        .collect();
-    let mut expected = [
+    let line = serde_json::to_string(&point_line(&run.points[0])).unwrap();
+    // the issue's fields, in its order
+    let expected = [
         "t_s",
         "health_index",
         "alarm",
@@ -58,17 +53,24 @@ fn json_lines_have_the_issues_fields_and_a_growing_life_ends_in_danger() {
         "rul_low_s",
         "rul_high_s",
     ];
-    expected.sort();
-    let mut keys_sorted = keys.clone();
-    keys_sorted.sort();
-    assert_eq!(keys_sorted, expected);
+    let at: Vec<usize> = expected
+        .iter()
+        .map(|k| {
+            line.find(&format!("\"{k}\":"))
+                .unwrap_or_else(|| panic!("{k} in {line}"))
+        })
+        .collect();
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{line}");
+    let first: serde_json::Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(first.as_object().unwrap().len(), expected.len());
     assert_eq!(first["t_s"], 0.0);
     assert!(
         first["health_index"].is_null(),
         "no baseline at the first snapshot"
     );
     assert_eq!(first["alarm"], "ok");
-    let summary = summary_json(&run.points);
+    let summary: serde_json::Value =
+        serde_json::from_str(&serde_json::to_string(&summary_line(&run.points)).unwrap()).unwrap();
     let s = &summary["summary"];
     assert_eq!(s["snapshots"], 300);
     assert_eq!(s["end_s"], 2990.0);
@@ -108,10 +110,28 @@ fn the_shared_femto_lives_hold_their_floors() {
         f.danger_in_first_half, 0,
         "danger in the first half of a life"
     );
-    // measured floors (docs/trends.md)
-    assert!(f.danger_10_min_before_end >= FLOOR_DANGER_10_MIN, "{f:?}");
-    assert!(f.mean_cut_accuracy >= FLOOR_MEAN_CUT_ACCURACY, "{f:?}");
+    // measured floors (docs/trends.md): lives with danger >= 10 min before the end,
+    // the mean challenge accuracy over the 18 cuts
+    assert!(f.danger_10_min_before_end >= 1, "{f:?}");
+    assert!(f.mean_cut_accuracy >= 0.09, "{f:?}");
+    // per bearing: (alert lead, danger lead) floors [s], measured 440/130, 6060/3790, 140/140
+    for (name, alert, danger) in [
+        ("Bearing1_2", 400.0, 120.0),
+        ("Bearing2_2", 6000.0, 3600.0),
+        ("Bearing3_1", 120.0, 120.0),
+    ] {
+        let l = board.lives.iter().find(|l| l.name == name).unwrap();
+        assert!(
+            l.alert_lead_s.is_some_and(|s| s >= alert),
+            "{name}: alert lead {:?} < {alert}",
+            l.alert_lead_s
+        );
+        assert!(
+            l.danger_lead_s.is_some_and(|s| s >= danger),
+            "{name}: danger lead {:?} < {danger}",
+            l.danger_lead_s
+        );
+    }
+    // only Bearing2_2's mid-life rise (RMS x 3 from a third of its life) alerts in the first half
+    assert!(f.alert_in_first_half <= 1, "{f:?}");
 }
-
-const FLOOR_DANGER_10_MIN: usize = 0;
-const FLOOR_MEAN_CUT_ACCURACY: f64 = 0.0;

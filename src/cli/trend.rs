@@ -11,7 +11,8 @@ use crate::trend::{
 };
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use serde_json::json;
+use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -176,31 +177,64 @@ pub fn trend_folder(
     })
 }
 
-/// The JSON line of one point: `null` where not yet known.
-pub fn point_json(p: &TrendPoint) -> serde_json::Value {
-    json!({
-        "t_s": p.t_s,
-        "health_index": p.health_index,
-        "alarm": p.alarm.name(),
-        "rul_s": p.rul.rul_s,
-        "rul_low_s": p.rul.low_s,
-        "rul_high_s": p.rul.high_s,
-    })
+/// The JSON line of one snapshot (fields in the order; `null` where unknown).
+#[derive(Debug, Serialize)]
+pub struct PointLine {
+    pub t_s: f64,
+    pub health_index: Option<f64>,
+    pub alarm: &'static str,
+    pub rul_s: Option<f64>,
+    pub rul_low_s: Option<f64>,
+    pub rul_high_s: Option<f64>,
 }
 
-/// The summary line: the stages' first times and the RUL made at the last point.
-pub fn summary_json(points: &[TrendPoint]) -> serde_json::Value {
+/// The summary of a run: the stages' first times and the RUL made at the last point.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    pub snapshots: usize,
+    pub end_s: Option<f64>,
+    pub first_alert_s: Option<f64>,
+    pub first_danger_s: Option<f64>,
+    pub rul_s: Option<f64>,
+    pub rul_low_s: Option<f64>,
+    pub rul_high_s: Option<f64>,
+}
+
+/// The last line of `--json`.
+#[derive(Debug, Serialize)]
+pub struct SummaryLine {
+    pub summary: Summary,
+}
+
+/// The JSON line of one point (serialise it for the line: a `serde_json::Value`
+/// would sort the keys).
+pub fn point_line(p: &TrendPoint) -> PointLine {
+    let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
+    PointLine {
+        t_s: p.t_s,
+        health_index: finite(p.health_index),
+        alarm: p.alarm.name(),
+        rul_s: finite(p.rul.rul_s),
+        rul_low_s: finite(p.rul.low_s),
+        rul_high_s: finite(p.rul.high_s),
+    }
+}
+
+/// The summary line.
+pub fn summary_line(points: &[TrendPoint]) -> SummaryLine {
     let first = |stage| points.iter().find(|p| p.alarm >= stage).map(|p| p.t_s);
     let last = points.last();
-    json!({"summary": {
-        "snapshots": points.len(),
-        "end_s": last.map(|p| p.t_s),
-        "first_alert_s": first(crate::trend::AlarmStage::Alert),
-        "first_danger_s": first(crate::trend::AlarmStage::Danger),
-        "rul_s": last.and_then(|p| p.rul.rul_s),
-        "rul_low_s": last.and_then(|p| p.rul.low_s),
-        "rul_high_s": last.and_then(|p| p.rul.high_s),
-    }})
+    SummaryLine {
+        summary: Summary {
+            snapshots: points.len(),
+            end_s: last.map(|p| p.t_s),
+            first_alert_s: first(crate::trend::AlarmStage::Alert),
+            first_danger_s: first(crate::trend::AlarmStage::Danger),
+            rul_s: last.and_then(|p| p.rul.rul_s),
+            rul_low_s: last.and_then(|p| p.rul.low_s),
+            rul_high_s: last.and_then(|p| p.rul.high_s),
+        },
+    }
 }
 
 /// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
@@ -255,24 +289,26 @@ pub fn run(args: &TrendArgs) -> Result<()> {
         };
         super::trend_plot::plot(path, &ctx, &run.points)?;
     }
-    let summary = summary_json(&run.points);
+    let summary = summary_line(&run.points);
     if args.json {
+        let mut out = std::io::stdout().lock();
         for p in &run.points {
-            println!("{}", point_json(p));
+            writeln!(out, "{}", serde_json::to_string(&point_line(p))?)?;
         }
-        println!("{summary}");
+        writeln!(out, "{}", serde_json::to_string(&summary)?)?;
     } else {
-        let s = &summary["summary"];
+        let s = &summary.summary;
+        let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.0}"));
         println!(
             "{}: {} snapshots, end {} s; first alert {} s, first danger {} s; RUL at the last snapshot {} s [{} .. {}]",
             dir.display(),
-            s["snapshots"],
-            s["end_s"],
-            s["first_alert_s"],
-            s["first_danger_s"],
-            s["rul_s"],
-            s["rul_low_s"],
-            s["rul_high_s"]
+            s.snapshots,
+            f(s.end_s),
+            f(s.first_alert_s),
+            f(s.first_danger_s),
+            f(s.rul_s),
+            f(s.rul_low_s),
+            f(s.rul_high_s)
         );
     }
     Ok(())

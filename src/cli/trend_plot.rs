@@ -113,7 +113,7 @@ where
         * 0.7;
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "acceleration RMS and peak [g] (worse axis; lines: 5-point medians), baseline bands (+-3 scatter), failure threshold",
+            "acceleration [g], worse axis: RMS and block peak (shock-trimmed, 5-point medians) with baseline bands (+-3 scatter), window peak, failure threshold",
             ("sans-serif", 16),
         )
         .margin(10)
@@ -124,6 +124,7 @@ where
         .configure_mesh()
         .x_desc("time [min]")
         .y_desc("g")
+        .y_labels(6)
         .draw()?;
     shade_stages(&mut chart, points, (low, top))?;
     if let Some(b) = ctx.baseline {
@@ -135,16 +136,18 @@ where
             )))?;
         }
     }
-    for (i, raw) in [(0usize, false), (1, false)] {
-        let _ = raw;
+    // the window peak of each snapshot (the failure threshold is on it), as dots
+    let dark = RGBColor(80, 80, 80);
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|p| Circle::new((p.t_s / 60.0, g(p.indicators.peak_m_s2)), 2, dark.filled())),
+        )?
+        .label("window peak (dots)")
+        .legend(move |(x, y)| Circle::new((x + 10, y), 3, dark.filled()));
+    for i in [0usize, 1] {
         let c = COLOURS[i];
-        chart.draw_series(points.iter().map(|p| {
-            Circle::new(
-                (p.t_s / 60.0, g(p.indicators.values()[i])),
-                1,
-                c.mix(0.35).filled(),
-            )
-        }))?;
         chart
             .draw_series(LineSeries::new(
                 points.iter().map(|p| (p.t_s / 60.0, g(p.smoothed[i]))),
@@ -206,6 +209,7 @@ where
         .configure_mesh()
         .x_desc("time [min]")
         .y_desc("x baseline")
+        .y_labels(6)
         .draw()?;
     shade_stages(&mut chart, points, (low, top))?;
     for &i in &shown {
@@ -248,7 +252,7 @@ where
     let low = his.iter().map(|h| h.1).fold(-2.0, f64::min);
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "health index (mean of the two largest robust z-scores); shaded: alert (yellow), danger (red)",
+            "health index (second-largest robust z-score of the 7 indicators); shaded: alert (yellow), danger (red)",
             ("sans-serif", 16),
         )
         .margin(10)
@@ -296,7 +300,7 @@ where
     let clip = |v: f64| (v / 60.0).min(top);
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "remaining useful life [min]: estimate (20 % quantile), 5-95 % band, truth",
+            "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band, truth",
             ("sans-serif", 16),
         )
         .margin(10)
@@ -309,14 +313,24 @@ where
         .y_desc("min")
         .draw()?;
     shade_stages(&mut chart, points, (0.0, top))?;
-    chart.draw_series(points.iter().filter_map(|p| {
-        let (lo, hi) = (p.rul.low_s?, p.rul.high_s.unwrap_or(f64::INFINITY));
-        let t = p.t_s / 60.0;
-        Some(PathElement::new(
-            vec![(t, clip(lo)), (t, clip(hi))],
-            COLOURS[0].mix(0.25),
-        ))
-    }))?;
+    // the 5-95 % band: one filled strip per point (clipped at the top)
+    let spacing = if points.len() > 1 {
+        (points[1].t_s - points[0].t_s) / 60.0
+    } else {
+        1.0
+    };
+    let band = RGBColor(175, 205, 235);
+    chart
+        .draw_series(points.iter().filter_map(|p| {
+            let (lo, hi) = (p.rul.low_s?, p.rul.high_s.unwrap_or(f64::INFINITY));
+            let t = p.t_s / 60.0;
+            Some(Rectangle::new(
+                [(t, clip(lo)), (t + spacing, clip(hi))],
+                band.filled(),
+            ))
+        }))?
+        .label("5-95 % band (clipped at the top)")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 20, y + 4)], band.filled()));
     chart
         .draw_series(LineSeries::new(
             points

@@ -93,8 +93,8 @@ pub fn run(args: &TrendArgs, threads: usize) -> Result<()> {
         return Ok(());
     }
     println!(
-        "{:<12} {:>6} {:>7} {:>9} {:>9} {:>10} {:>10}  cuts (fraction: true RUL / estimate -> accuracy)",
-        "bearing", "points", "end_s", "alert_s", "danger_s", "alert_1st", "danger_1st"
+        "{:<12} {:>6} {:>7} {:>11} {:>11} {:>10} {:>10}  cuts (fraction: true RUL / estimate -> accuracy)",
+        "bearing", "points", "end_s", "alert_lead", "danger_lead", "alert_1st", "danger_1st"
     );
     for l in &board.lives {
         let cuts: Vec<String> = l
@@ -111,7 +111,7 @@ pub fn run(args: &TrendArgs, threads: usize) -> Result<()> {
             })
             .collect();
         println!(
-            "{:<12} {:>6} {:>7.0} {:>9} {:>9} {:>10} {:>10}  {}  mean {:.3}",
+            "{:<12} {:>6} {:>7.0} {:>11} {:>11} {:>10} {:>10}  {}  mean {:.3}",
             l.name,
             l.points,
             l.end_s,

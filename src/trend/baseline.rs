@@ -144,7 +144,7 @@ mod tests {
         assert!(Baseline::learn(&[point(1.0), point(0.0), point(1.0)]).is_err());
         let b = Baseline::learn(&[point(1.0); 3]).unwrap();
         assert!(b.z_scores(&point(f64::NAN)).is_err());
-        assert_eq!(median(&mut []).is_nan(), true);
+        assert!(median(&mut []).is_nan());
         assert_eq!(median(&mut [3.0, 1.0, 2.0, 10.0]), 2.5);
     }
 

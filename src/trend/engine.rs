@@ -221,7 +221,7 @@ impl TrendEngine {
             return Err(TrendError::BadIndicator(bad));
         }
         if let Some(previous_s) = self.state.last_t_s {
-            if !(t_s > previous_s) {
+            if t_s.partial_cmp(&previous_s) != Some(std::cmp::Ordering::Greater) {
                 return Err(TrendError::TimeNotIncreasing { t_s, previous_s });
             }
         }
