@@ -45,6 +45,6 @@ cmake --build "$BUILD" --parallel "${BEARING_BUILD_JOBS:-2}" > "$BUILD.build.log
     || { tail -n 60 "$BUILD.build.log" >&2; exit 1; }
 cmake --install "$BUILD" > "$BUILD.install.log" 2>&1 \
     || { tail -n 30 "$BUILD.install.log" >&2; exit 1; }
-"$VENV/bin/python" -c "from bearing_monitor_msgs.msg import VibrationBatch, ShaftSpeed, FaultSeverity, DiagnosticSpectrum, TachometerPulses; assert FaultSeverity.ERROR == 2 and DiagnosticSpectrum.MODEL == 2"
+"$VENV/bin/python" -c "from bearing_monitor_msgs.msg import VibrationBatch, ShaftSpeed, FaultSeverity, DiagnosticSpectrum, TachometerPulses, ConditionTrend; assert FaultSeverity.ERROR == 2 and DiagnosticSpectrum.MODEL == 2 and ConditionTrend.DANGER == 2"
 printf '%s' "$WANT" > "$STAMP"
 echo "build-interfaces: bearing_monitor_msgs built and installed into $VENV in $(( $(date +%s) - start )) s" >&2

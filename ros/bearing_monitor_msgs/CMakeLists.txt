@@ -16,6 +16,7 @@ set(BEARING_MESSAGES
   FaultSeverity
   DiagnosticSpectrum
   TachometerPulses
+  ConditionTrend
 )
 set(BEARING_INTERFACE_FILES "")
 foreach(_msg ${BEARING_MESSAGES})

@@ -47,6 +47,13 @@ pub struct TrendArgs {
     /// Worker threads (default: the cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Show what a trend store (SQLite file) holds: one JSON line per stored point of
+    /// every channel (no folder then).
+    #[arg(long)]
+    pub db: Option<PathBuf>,
+    /// With --db: also export the stored points as CSV.
+    #[arg(long, requires = "db")]
+    pub csv: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -237,6 +244,35 @@ pub fn summary_line(points: &[TrendPoint]) -> SummaryLine {
     }
 }
 
+/// `bearing trend --db FILE [--csv OUT]`: every stored point, as JSON lines and CSV.
+fn show_store(db: &Path, csv: Option<&Path>) -> Result<()> {
+    if !db.is_file() {
+        bail!("{}: no such trend store", db.display());
+    }
+    let store = crate::io::trend_store::TrendStore::open(db)
+        .with_context(|| format!("opening {}", db.display()))?;
+    let mut writer = match csv {
+        Some(path) => Some(
+            ::csv::Writer::from_path(path)
+                .with_context(|| format!("creating {}", path.display()))?,
+        ),
+        None => None,
+    };
+    let mut out = std::io::stdout().lock();
+    for channel in store.channels()? {
+        for p in store.points(&channel)? {
+            writeln!(out, "{}", serde_json::to_string(&p)?)?;
+            if let Some(w) = writer.as_mut() {
+                w.serialize(&p)?;
+            }
+        }
+    }
+    if let Some(mut w) = writer {
+        w.flush()?;
+    }
+    Ok(())
+}
+
 /// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
 pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
     let name = dir.file_name()?.to_str()?;
@@ -253,6 +289,9 @@ pub fn run(args: &TrendArgs) -> Result<()> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if let Some(db) = &args.db {
+        return show_store(db, args.csv.as_deref());
+    }
     if args.score {
         return super::trend_score::run(args, threads);
     }

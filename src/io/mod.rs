@@ -17,6 +17,7 @@
 //! - CSV: header names, optional time column for the rate, units in brackets (see [`csv`]);
 //!   [`csv::write_csv`] writes files it reads back.
 //! - FEMTO / PRONOSTIA run-to-failure folders of `acc_NNNNN.csv` snapshots: [`femto`].
+//! - The trend store (SQLite: trend points and engine states per channel): [`trend_store`].
 
 pub mod csv;
 mod error;
@@ -24,6 +25,7 @@ pub mod femto;
 pub mod mat5;
 mod mat_recording;
 mod recording;
+pub mod trend_store;
 pub mod wav;
 
 pub use error::{ChannelError, ReadError};

@@ -26,7 +26,7 @@ pub trait RosMessage: ros2_client::Message {
 include!(concat!(env!("OUT_DIR"), "/ros_messages.rs"));
 
 pub use bearing_monitor_msgs::{
-    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
 };
 
 impl builtin_interfaces::Time {
@@ -119,6 +119,7 @@ mod tests {
             ("ShaftSpeed", keys(ShaftSpeed::default())),
             ("FaultSeverity", keys(FaultSeverity::default())),
             ("DiagnosticSpectrum", keys(DiagnosticSpectrum::default())),
+            ("ConditionTrend", keys(ConditionTrend::default())),
         ];
         for (name, have) in msgs {
             let path = format!("{}/msg/{name}.msg", env!("CARGO_MANIFEST_DIR"));
