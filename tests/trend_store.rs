@@ -68,11 +68,11 @@ fn a_resumed_engine_continues_as_if_never_stopped() {
         let mut store = TrendStore::open(&db).unwrap();
         let (mut e, next) = resume(&store, "ch0");
         assert_eq!(next, stop + 1);
-        for k in next..400 {
+        for (k, want) in expected.iter().enumerate().skip(next) {
             let p = e.push(k as f64 * 10.0, &indicators(k)).unwrap();
-            assert_eq!(p.alarm, expected[k].alarm);
-            assert_eq!(p.health_index, expected[k].health_index);
-            assert_eq!(p.rul, expected[k].rul);
+            assert_eq!(p.alarm, want.alarm);
+            assert_eq!(p.health_index, want.health_index);
+            assert_eq!(p.rul, want.rul);
             store.append("ch0", &p, e.state()).unwrap();
         }
         let stored = store.points("ch0").unwrap();
@@ -80,6 +80,50 @@ fn a_resumed_engine_continues_as_if_never_stopped() {
         assert_eq!(store.channels().unwrap(), ["ch0"]);
         assert_eq!(store.integrity_check().unwrap(), "ok");
     }
+    // `bearing trend --db FILE --csv OUT` exports what was stored
+    let csv = tmp.0.join("points.csv");
+    let args = bearing_monitor::cli::trend::TrendArgs {
+        dirs: Vec::new(),
+        bearing: "PRONOSTIA".into(),
+        rpm: None,
+        json: false,
+        plot: None,
+        failure_peak_g: 20.0,
+        axis: bearing_monitor::cli::trend::Axis::Both,
+        score: false,
+        threads: None,
+        db: Some(db.clone()),
+        csv: Some(csv.clone()),
+    };
+    bearing_monitor::cli::trend::run(&args).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 401, "a header and 400 points");
+    assert!(
+        text.starts_with("channel,t_s,level,health_index,alarm,"),
+        "{}",
+        &text[..80]
+    );
+    args_missing_db_is_an_error(&tmp.0);
+}
+
+fn args_missing_db_is_an_error(dir: &std::path::Path) {
+    let args = bearing_monitor::cli::trend::TrendArgs {
+        dirs: Vec::new(),
+        bearing: "PRONOSTIA".into(),
+        rpm: None,
+        json: false,
+        plot: None,
+        failure_peak_g: 20.0,
+        axis: bearing_monitor::cli::trend::Axis::Both,
+        score: false,
+        threads: None,
+        db: Some(dir.join("absent.db")),
+        csv: None,
+    };
+    let e = bearing_monitor::cli::trend::run(&args)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no such trend store"), "{e}");
 }
 
 /// The child: appends points of channel `ch0` forever (resuming what is stored) and
