@@ -17,6 +17,7 @@
 
 pub mod manifest;
 pub mod monitor_board;
+pub mod prognosis;
 pub mod scoreboard;
 
 use crate::diagnosis::Fault;
