@@ -18,6 +18,7 @@ import argparse
 import json
 import os
 import re
+import select
 import signal
 import subprocess
 import sys
@@ -83,11 +84,21 @@ def main():
             wrong.append((ln[:120], want))
     check("printed reports are the monitor's JSON reports of their stamps", sev_lines and not wrong, wrong[:1])
 
+    # Ctrl-C once it runs (its "listening on" line; on a busy machine its imports alone
+    # can take longer than a fixed wait), and a second later, with reports flowing
     proc = subprocess.Popen(printer, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    se_head = ""
+    deadline = time.monotonic() + 30.0
+    while proc.poll() is None and select.select([proc.stderr], [], [], max(0.0, deadline - time.monotonic()))[0]:
+        line = proc.stderr.readline()
+        se_head += line
+        if not line or line.startswith("listening on"):
+            break
+    time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
     try:
         so, se = proc.communicate(timeout=15)
+        se = se_head + se
         rc = proc.returncode
     except subprocess.TimeoutExpired:
         proc.kill()
