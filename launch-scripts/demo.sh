@@ -23,12 +23,8 @@ while [[ $# -gt 0 ]]; do
 done
 
 if [[ "${BEARING_IN_NETNS:-}" != "1" ]]; then
-    if [[ "${BEARING_SKIP_BUILD:-}" == "1" ]]; then
-        :
-    elif [[ "$profile" == release ]]; then
-        cargo build --release --bins
-    else
-        cargo build --bins
+    if [[ "${BEARING_SKIP_BUILD:-}" != "1" ]]; then
+        if [[ "$profile" == release ]]; then cargo build --release --bins; else cargo build --bins; fi
     fi
     exec launch-scripts/netns-run.sh env DEMO_PROFILE="$profile" "$0" --duration-s "$duration" -- "${sim_extra[@]}"
 fi

@@ -7,8 +7,8 @@
 # so that a user's own `plant` is not joined.
 #
 # Usage: launch-scripts/test-readme.sh     (needs root for `ip netns`; builds, dev profile)
-#   BEARING_SKIP_BUILD=1 (or BEARING_README_SKIP_BUILD=1) skips the README's `cargo build`
-#   line: the binaries in target/debug are built already (test-all.sh).
+#   BEARING_SKIP_BUILD=1 skips the README's `cargo build` line: the binaries in
+#   target/debug are built already (test-all.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -45,7 +45,7 @@ for c in "${commands[@]}"; do
     echo "test-readme: \$ $c" >&2
     case "$c" in
         "cargo build"*)
-            [[ "${BEARING_SKIP_BUILD:-}${BEARING_README_SKIP_BUILD:-}" == *1* ]] || eval "$c"
+            [[ "${BEARING_SKIP_BUILD:-}" == "1" ]] || eval "$c"
             ;;
         *"--delete "*)
             delete="$c" # run after the nodes have stopped
