@@ -38,9 +38,9 @@ float64[] baseline_log_scatter
 # True once the baseline has stopped learning (after baseline_max_points healthy points).
 bool baseline_frozen
 
-# Health index: the second-largest robust z-score of the indicators [robust standard
-# deviations]; 0 = the baseline's median, >= 4 raises an alert. NaN until the baseline
-# is learned.
+# Health index: the second-largest robust z-score of the indicators
+# [robust standard deviations]; 0 = the baseline's median, >= 4 raises an alert. NaN
+# until the baseline is learned.
 float64 health_index
 
 # OK, ALERT or DANGER (constants above).
