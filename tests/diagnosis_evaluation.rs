@@ -53,11 +53,12 @@ fn the_dev_set_scoreboard_holds_its_floors() {
         all.healthy_none, all.healthy_checks,
         "healthy checks not `none`"
     );
-    // measured (session 12, 70 records: the 0 HP drive-end fault records added): right 48,
-    // IR 21/21, OR 27/34, ball 0/15
-    at_least("all right", all.right, 48);
+    // measured (session 13, 70 records): right 49, IR 21/21, OR 27/34, ball 1/15 (fan-end
+    // B014 2 HP, 288: the cage-rate comb with 2 x BSF and its +FTF sideband)
+    at_least("all right", all.right, 49);
     at_least("inner race right", recall(all, Fault::InnerRace).0, 21);
     at_least("outer race right", recall(all, Fault::OuterRace).0, 27);
+    at_least("ball right", recall(all, Fault::Ball).0, 1);
     let part = |p: Part| {
         &board
             .parts
@@ -67,7 +68,7 @@ fn the_dev_set_scoreboard_holds_its_floors() {
             .1
     };
     // The tuning part and the checking parts, each held.
-    at_least("cwru-fe right", part(Part::CwruFanEnd).right, 27);
+    at_least("cwru-fe right", part(Part::CwruFanEnd).right, 28);
     at_least("cwru-de right", part(Part::CwruDriveEnd).right, 9);
     at_least("mfpt right", part(Part::Mfpt).right, 12);
     // The investigated drive-end channels carry their localisation evidence.

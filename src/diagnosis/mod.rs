@@ -36,8 +36,11 @@
 //!    2 x BSF +- FTF, odd BSF); lines of weaker families on it count 0. Sidebands weigh no
 //!    more than their carrier.
 //! 8. Margin: the second family's score must stay below `max_score_ratio` (0.5) of the best
-//!    (ball and cage: half that, and no other family detected), else `none`; a cage comb
-//!    with rolling-element lines is `none` (a damaged ball also modulates at FTF).
+//!    (ball and cage: half that, and no other family detected), else `none`. A cage comb
+//!    with a 2 x BSF harmonic and one of its +-FTF sidebands (no race family detected) is
+//!    a ball fault, the comb's score joining the ball's: the defect strikes the races at
+//!    2 x BSF and the cage carries it through the load zone, modulating every impact at
+//!    FTF; a cage comb with a lone ball line is `none` (the cage or a ball).
 //! 9. Paths ([`decision::combine_paths`]): the pre-whitened paths are trusted; two of them
 //!    naming different faults -> `none`; a fault needs two agreeing paths, or one very
 //!    strong race-fault path; the raw path alone only when very strong and the

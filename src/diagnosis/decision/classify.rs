@@ -25,6 +25,24 @@ fn count_lines(v: &FamilyVerdict, harmonics: bool) -> usize {
         .count()
 }
 
+/// A damaged ball's own pattern on top of a cage-rate comb: a 2 x BSF harmonic and one
+/// of its +-FTF sidebands, both significant and claimed by no stronger family. A ball
+/// defect strikes the races once per spin turn (2 x BSF) and is carried in and out of
+/// the load zone once per cage turn, which modulates every impact at FTF: the FTF comb
+/// and the 2 x BSF +- FTF lines together. A cage fault alone gives the comb without
+/// the 2 x BSF lines; a cage comb with a lone ball line stays `none`.
+fn ball_signature(ball: &FamilyVerdict) -> bool {
+    let counts = |l: &&crate::diagnosis::search::LineResult| l.significant && l.weight > 0.0;
+    let lines: Vec<_> = ball.fit.lines.iter().filter(counts).collect();
+    let harmonic = lines
+        .iter()
+        .any(|l| matches!(l.kind, LineKind::Harmonic { .. }));
+    let sideband = lines
+        .iter()
+        .any(|l| matches!(l.kind, LineKind::Sideband { .. }));
+    harmonic && sideband
+}
+
 /// Score at which the strength is 1 - 1/e (about four lines just past the threshold).
 pub const STRENGTH_SCALE: f64 = 4.0;
 
@@ -52,42 +70,58 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
             reason: "no family passes its harmonic-consistency rule".into(),
         };
     };
-    let family = best.fit.family;
+    let mut family = best.fit.family;
+    let mut best = best;
+    // the cage comb that is part of a ball fault's pattern: its score joins the ball's
+    let mut cage_partner = 0.0;
     if family == FaultFamily::Cage {
-        let ball_lines = verdicts
+        let ball = verdicts.iter().find(|v| v.fit.family == FaultFamily::Ball);
+        let ball_lines = ball
             .iter()
-            .filter(|v| v.fit.family == FaultFamily::Ball)
             .flat_map(|v| v.fit.lines.iter())
             .filter(|l| l.significant && l.weight > 0.0)
             .count();
-        if ball_lines > 0 {
-            return PathVerdict {
-                fault: Fault::None,
-                confidence: 0.0,
-                score_ratio: 0.0,
-                reason: format!(
-                    "cage-rate modulation with {ball_lines} rolling-element line(s): a damaged \
-                     ball (its impacts vary once per cage turn) or the cage, not named"
-                ),
-            };
+        let race_detected = verdicts.iter().any(|v| {
+            v.detected
+                && matches!(
+                    v.fit.family,
+                    FaultFamily::InnerRace | FaultFamily::OuterRace
+                )
+        });
+        match ball {
+            Some(ball) if ball_signature(ball) && !race_detected => {
+                family = FaultFamily::Ball;
+                cage_partner = best.score;
+                best = ball;
+            }
+            _ if ball_lines > 0 => {
+                return PathVerdict {
+                    fault: Fault::None,
+                    confidence: 0.0,
+                    score_ratio: 0.0,
+                    reason: format!(
+                        "cage-rate modulation with {ball_lines} rolling-element line(s): a damaged \
+                         ball (its impacts vary once per cage turn) or the cage, not named"
+                    ),
+                };
+            }
+            _ => {}
         }
     }
+    let partner = |f: FaultFamily| cage_partner > 0.0 && f == FaultFamily::Cage;
+    let score = best.score + cage_partner;
     let second = verdicts
         .iter()
-        .filter(|v| v.fit.family != family)
+        .filter(|v| v.fit.family != family && !partner(v.fit.family))
         .map(|v| v.score)
         .fold(0.0, f64::max);
     let others: Vec<&str> = verdicts
         .iter()
-        .filter(|v| v.detected && v.fit.family != family)
+        .filter(|v| v.detected && v.fit.family != family && !partner(v.fit.family))
         .map(|v| v.fit.family.name())
         .collect();
     let others_detected = !others.is_empty();
-    let ratio = if best.score > 0.0 {
-        second / best.score
-    } else {
-        1.0
-    };
+    let ratio = if score > 0.0 { second / score } else { 1.0 };
     let demanding = matches!(family, FaultFamily::Ball | FaultFamily::Cage);
     let limit = if demanding {
         0.5 * max_score_ratio
@@ -97,7 +131,7 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
     if ratio >= limit || (demanding && others_detected) {
         return PathVerdict {
             fault: Fault::None,
-            confidence: 0.5 * (1.0 - strength(best.score)),
+            confidence: 0.5 * (1.0 - strength(score)),
             score_ratio: ratio,
             reason: format!(
                 "ambiguous: {} leads, second family scores {:.0} % of it (limit {:.0} %){}",
@@ -114,14 +148,19 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
     }
     PathVerdict {
         fault: family.into(),
-        confidence: strength(best.score) * (1.0 - ratio),
+        confidence: strength(score) * (1.0 - ratio),
         score_ratio: ratio,
         reason: format!(
-            "{} detected: {} harmonics and {} sidebands or supporting lines significant, score {:.0}",
+            "{} detected: {} harmonics and {} sidebands or supporting lines significant, score {:.0}{}",
             family.name(),
             count_lines(best, true),
             count_lines(best, false),
-            best.score
+            score,
+            if cage_partner > 0.0 {
+                " (with its cage-rate comb)"
+            } else {
+                ""
+            }
         ),
     }
 }

@@ -132,3 +132,102 @@ fn a_path_reason_counts_significant_lines_as_integers() {
     );
     assert!(!p.reason.contains(".0 "), "{}", p.reason);
 }
+
+/// A family verdict with the given significant lines (kind, ratio) and score.
+fn verdict_with(
+    family: FaultFamily,
+    lines: &[(LineKind, f64)],
+    score: f64,
+    detected: bool,
+) -> FamilyVerdict {
+    use crate::diagnosis::search::{FamilyFit, LineResult};
+    let lines = lines
+        .iter()
+        .map(|&(kind, ratio)| LineResult {
+            label: String::new(),
+            kind,
+            expected_hz: 100.0,
+            found_hz: 100.0,
+            ratio,
+            snr_db: 10.0 * ratio.log10(),
+            amplitude: 1.0,
+            floor_amplitude: 0.1,
+            significant: ratio >= 12.0,
+            weight: 1.0,
+            bin: 0,
+        })
+        .collect();
+    FamilyVerdict {
+        fit: FamilyFit {
+            family,
+            expected_hz: 100.0,
+            fitted_hz: 100.0,
+            slip: 1.0,
+            lines,
+        },
+        score,
+        harmonic_score: score,
+        harmonics_found: 0.0,
+        sidebands_found: 0.0,
+        detected,
+    }
+}
+
+#[test]
+fn a_cage_comb_with_two_bsf_and_its_cage_sideband_is_a_ball_fault_and_a_lone_ball_line_is_not() {
+    use crate::diagnosis::families::LineKind::{Harmonic, Sideband};
+    let cage = verdict_with(
+        FaultFamily::Cage,
+        &[
+            (Harmonic { h: 1 }, 400.0),
+            (Harmonic { h: 2 }, 200.0),
+            (Harmonic { h: 3 }, 50.0),
+        ],
+        20.0,
+        true,
+    );
+    let ball = |lines: &[(LineKind, f64)]| verdict_with(FaultFamily::Ball, lines, 3.0, false);
+    let quiet = |f| verdict_with(f, &[], 0.0, false);
+    let families = |ball: FamilyVerdict, outer: FamilyVerdict| {
+        vec![quiet(FaultFamily::InnerRace), outer, ball, cage.clone()]
+    };
+    // 2 x BSF and 2 x BSF + FTF over the cage comb: ball, its score with the comb's
+    let pattern = [(Harmonic { h: 1 }, 37.0), (Sideband { h: 1, m: 1 }, 19.8)];
+    let v = classify_path(
+        &families(ball(&pattern), quiet(FaultFamily::OuterRace)),
+        0.5,
+    );
+    assert_eq!(v.fault, Fault::Ball, "{}", v.reason);
+    assert!(
+        (v.confidence - strength(23.0)).abs() < 1e-12,
+        "{}",
+        v.confidence
+    );
+    assert!(v.reason.contains("cage-rate comb"), "{}", v.reason);
+    // a lone 2 x BSF line (no sideband) over the comb: the cage or a ball, not named
+    let v = classify_path(
+        &families(
+            ball(&[(Harmonic { h: 1 }, 37.0)]),
+            quiet(FaultFamily::OuterRace),
+        ),
+        0.5,
+    );
+    assert_eq!(v.fault, Fault::None, "{}", v.reason);
+    assert!(v.reason.contains("cage-rate modulation"), "{}", v.reason);
+    // a sideband below significance does not make the pattern
+    let weak = [(Harmonic { h: 1 }, 37.0), (Sideband { h: 1, m: 1 }, 7.7)];
+    let v = classify_path(&families(ball(&weak), quiet(FaultFamily::OuterRace)), 0.5);
+    assert_eq!(v.fault, Fault::None, "{}", v.reason);
+    // a race fault detected on the path: the pattern does not name ball
+    let outer = verdict_with(
+        FaultFamily::OuterRace,
+        &[(Harmonic { h: 1 }, 30.0)],
+        4.0,
+        true,
+    );
+    let v = classify_path(&families(ball(&pattern), outer), 0.5);
+    assert_ne!(v.fault, Fault::Ball, "{}", v.reason);
+    // the comb alone is the cage's
+    let v = classify_path(&families(ball(&[]), quiet(FaultFamily::OuterRace)), 0.5);
+    assert_eq!(v.fault, Fault::Cage, "{}", v.reason);
+}
