@@ -78,7 +78,10 @@ fn the_monitor_scoreboard_holds_its_floors() {
     // none; and ball 288 (new this session: the cage-rate comb with 2 x BSF and its FTF
     // sidebands, just past the pair threshold on the whole record's pre-whitened paths),
     // where the monitor's 10 s blocks and its evidence see the pattern on the raw path
-    // only and say none. Session 12 (diagnose right on 48): held 47, disagree 2; before
+    // only and say none: they straddle the replay's join (measured with `bearing
+    // diagnose` on slices of 288: the first 10 s ball 0.67, 9 s from 0.5 s ball 0.66,
+    // the first 9 s ball 0.84, the last 10 s none (1 of 3 paths), the 10 s around the
+    // join none). Session 12 (diagnose right on 48): held 47, disagree 2; before
     // the long block: held 46, disagree 3 (dev set 144, drive end, outer race: `none` on
     // every hop).
     at_least("held by the monitor", all.held, 47);
