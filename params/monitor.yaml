@@ -76,3 +76,22 @@
     warn_defect_um: 5.0             # defect size [um] of the model's expected lines when no equivalent defect is estimated, 0 < x <= 1e4
     analysis_threads: 0             # hop-analysis worker threads, 0 = one per core; channels are spread over them, each channel's hops in order on one; 0..256; start-up only
     lifecycle: false                # true: a managed node (starts unconfigured; lifecycle_msgs services ~/change_state, ~/get_state, ...; inactive = no subscriptions, no output); start-up only
+    # Trends (docs/trends.md): every trend_interval_s of data time a channel's hop window gives a
+    # trend point (indicators, baseline, health index, alarm stage ok/alert/danger, RUL with
+    # bounds), published as ConditionTrend on `condition_trend`; stage and RUL are also keys of
+    # the channel's /diagnostics status (alert: WARN, danger: ERROR). The engine's counts are in
+    # points (baseline usable after 30 points, frozen after 180; stages raised after 3, cleared
+    # after 30): at 10 s, 5 min, 30 min, 30 s and 5 min.
+    trend_interval_s: 10.0          # data time between two trend points of a channel [s], 0 < x <= 86400
+    trend_db: "$ROS_HOME/bearing_monitor/trends.sqlite"
+                                    # the trend store (SQLite): every point and each channel's engine state, so a
+                                    # monitor killed and restarted resumes its baselines, stages and histories.
+                                    # "$ROS_HOME" is the environment's ROS_HOME, else ~/.ros; "~/" is $HOME/; the
+                                    # folder is created if missing; "" = no store (trends in memory only). Channels
+                                    # are stored as <namespace>/<frame_id>: monitors may share one file. A store that
+                                    # cannot be opened or written is a WARN in /diagnostics, never a stop. Start-up only.
+    trend_failure_peak_g: 20.0      # failure threshold on a window's peak [g]: the RUL is the time to it (20 g: the
+                                    # PRONOSTIA rig's end of test), 0 < x <= 1e4
+    trend_prior_life_s: 8340.0      # the typical life the RUL's population prior expects while nothing degrades [s]
+                                    # (8340 s: PRONOSTIA's accelerated lives; a plant sets its bearings' expected
+                                    # life, e.g. L10 hours x 3600), 60..1e10

@@ -53,7 +53,7 @@ fn replay_bag(bag: &Bag, params: &[String], speed_topic: &str) -> Replayed {
             ReplayOutput::Severity(m) => out.reports.push(m),
             ReplayOutput::SpeedEstimate(m) => out.estimates.push(m),
             ReplayOutput::Diagnostics(d) => out.last_status = d.status.into_iter().next(),
-            ReplayOutput::Spectrum(_) => {}
+            ReplayOutput::Spectrum(_) | ReplayOutput::Trend(_) => {}
         }
         Ok(())
     })

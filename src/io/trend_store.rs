@@ -38,14 +38,19 @@ pub enum StoreError {
     Schema { found: i64 },
 }
 
-/// The schema this code writes.
-pub const SCHEMA_VERSION: i64 = 1;
+/// The schema this code writes (2: every indicator, the point's stamp, the channel's
+/// origin; a version-1 file, written only by the library's tests, is refused).
+pub const SCHEMA_VERSION: i64 = 2;
 
 /// One stored point (NaN-free: unknown values are `None`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StoredPoint {
     pub channel: String,
+    /// The point's time from the channel's first point (its age in the engine) [s].
     pub t_s: f64,
+    /// The point's own time (the window's end, e.g. Unix or ROS time) [s], where the
+    /// writer gave the channel's origin ([`TrendStore::append_at`]).
+    pub stamp_s: Option<f64>,
     /// 0: a point as the engine made it; 1: the mean of a downsampled bucket.
     pub level: u8,
     pub health_index: Option<f64>,
@@ -55,9 +60,20 @@ pub struct StoredPoint {
     pub rul_high_s: Option<f64>,
     pub rms_m_s2: f64,
     pub peak_m_s2: f64,
+    pub block_peak_m_s2: f64,
+    pub crest_factor: f64,
     pub kurtosis: f64,
     pub velocity_rms_m_s: f64,
     pub high_frequency_rms_m_s2: f64,
+    pub demodulation_rms_m_s2: f64,
+}
+
+/// What a channel resumes from: the engine's state after its last stored point and the
+/// channel's origin (the time of its age 0), if the writer gave one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resume {
+    pub state: EngineState,
+    pub origin_s: Option<f64>,
 }
 
 /// An open store.
@@ -92,13 +108,16 @@ impl TrendStore {
             "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value INTEGER NOT NULL);
              CREATE TABLE IF NOT EXISTS points (
                  channel TEXT NOT NULL, level INTEGER NOT NULL, t_s REAL NOT NULL,
-                 health_index REAL, alarm INTEGER NOT NULL,
+                 stamp_s REAL, health_index REAL, alarm INTEGER NOT NULL,
                  rul_s REAL, rul_low_s REAL, rul_high_s REAL,
-                 rms REAL NOT NULL, peak REAL NOT NULL, kurtosis REAL NOT NULL,
+                 rms REAL NOT NULL, peak REAL NOT NULL, block_peak REAL NOT NULL,
+                 crest_factor REAL NOT NULL, kurtosis REAL NOT NULL,
                  velocity_rms REAL NOT NULL, high_frequency_rms REAL NOT NULL,
+                 demodulation_rms REAL NOT NULL,
                  PRIMARY KEY (channel, level, t_s)) WITHOUT ROWID;
              CREATE TABLE IF NOT EXISTS engine_state (
-                 channel TEXT PRIMARY KEY, t_s REAL NOT NULL, state TEXT NOT NULL);",
+                 channel TEXT PRIMARY KEY, t_s REAL NOT NULL, origin_s REAL,
+                 state TEXT NOT NULL);",
         )?;
         let found: Option<i64> = conn
             .query_row("SELECT value FROM meta WHERE key = 'schema'", [], |r| {
@@ -126,6 +145,18 @@ impl TrendStore {
         point: &TrendPoint,
         state: &EngineState,
     ) -> Result<(), StoreError> {
+        self.append_at(channel, None, point, state)
+    }
+
+    /// [`append`](Self::append) for a channel whose age 0 is at `origin_s` (its points'
+    /// stamps are `origin_s + t_s`; the origin is stored with the state).
+    pub fn append_at(
+        &mut self,
+        channel: &str,
+        origin_s: Option<f64>,
+        point: &TrendPoint,
+        state: &EngineState,
+    ) -> Result<(), StoreError> {
         let json = serde_json::to_string(state).map_err(|source| StoreError::State {
             channel: channel.into(),
             source,
@@ -134,10 +165,12 @@ impl TrendStore {
         let i = &point.indicators;
         let tx = self.conn.transaction()?;
         tx.execute(
-            "INSERT OR REPLACE INTO points VALUES (?1, 0, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+            "INSERT OR REPLACE INTO points
+             VALUES (?1, 0, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
             params![
                 channel,
                 point.t_s,
+                origin_s.map(|o| o + point.t_s),
                 finite(point.health_index),
                 stage_code(point.alarm),
                 finite(point.rul.rul_s),
@@ -145,14 +178,17 @@ impl TrendStore {
                 finite(point.rul.high_s),
                 i.rms_m_s2,
                 i.peak_m_s2,
+                i.block_peak_m_s2,
+                i.crest_factor,
                 i.kurtosis,
                 i.velocity_rms_m_s,
-                i.high_frequency_rms_m_s2
+                i.high_frequency_rms_m_s2,
+                i.demodulation_rms_m_s2
             ],
         )?;
         tx.execute(
-            "INSERT OR REPLACE INTO engine_state VALUES (?1, ?2, ?3)",
-            params![channel, point.t_s, json],
+            "INSERT OR REPLACE INTO engine_state VALUES (?1, ?2, ?3, ?4)",
+            params![channel, point.t_s, origin_s, json],
         )?;
         tx.commit()?;
         Ok(())
@@ -160,19 +196,26 @@ impl TrendStore {
 
     /// The engine state stored last for `channel` (resume with `TrendEngine::resume`).
     pub fn load(&self, channel: &str) -> Result<Option<EngineState>, StoreError> {
-        let text: Option<String> = self
+        Ok(self.resume(channel)?.map(|r| r.state))
+    }
+
+    /// The engine state stored last for `channel` and the channel's origin.
+    pub fn resume(&self, channel: &str) -> Result<Option<Resume>, StoreError> {
+        let row: Option<(String, Option<f64>)> = self
             .conn
             .query_row(
-                "SELECT state FROM engine_state WHERE channel = ?1",
+                "SELECT state, origin_s FROM engine_state WHERE channel = ?1",
                 [channel],
-                |r| r.get(0),
+                |r| Ok((r.get(0)?, r.get(1)?)),
             )
             .optional()?;
-        text.map(|t| {
-            serde_json::from_str(&t).map_err(|source| StoreError::State {
-                channel: channel.into(),
-                source,
-            })
+        row.map(|(t, origin_s)| {
+            serde_json::from_str(&t)
+                .map(|state| Resume { state, origin_s })
+                .map_err(|source| StoreError::State {
+                    channel: channel.into(),
+                    source,
+                })
         })
         .transpose()
     }
@@ -189,32 +232,37 @@ impl TrendStore {
     /// Every stored point of `channel`, in time order (downsampled ones included).
     pub fn points(&self, channel: &str) -> Result<Vec<StoredPoint>, StoreError> {
         let mut q = self.conn.prepare(
-            "SELECT channel, t_s, level, health_index, alarm, rul_s, rul_low_s, rul_high_s,
-                    rms, peak, kurtosis, velocity_rms, high_frequency_rms
+            "SELECT channel, t_s, stamp_s, level, health_index, alarm, rul_s, rul_low_s,
+                    rul_high_s, rms, peak, block_peak, crest_factor, kurtosis, velocity_rms,
+                    high_frequency_rms, demodulation_rms
              FROM points WHERE channel = ?1 ORDER BY t_s, level",
         )?;
         let rows = q.query_map([channel], |r| {
             Ok(StoredPoint {
                 channel: r.get(0)?,
                 t_s: r.get(1)?,
-                level: r.get(2)?,
-                health_index: r.get(3)?,
-                alarm: stage_of(r.get(4)?),
-                rul_s: r.get(5)?,
-                rul_low_s: r.get(6)?,
-                rul_high_s: r.get(7)?,
-                rms_m_s2: r.get(8)?,
-                peak_m_s2: r.get(9)?,
-                kurtosis: r.get(10)?,
-                velocity_rms_m_s: r.get(11)?,
-                high_frequency_rms_m_s2: r.get(12)?,
+                stamp_s: r.get(2)?,
+                level: r.get(3)?,
+                health_index: r.get(4)?,
+                alarm: stage_of(r.get(5)?),
+                rul_s: r.get(6)?,
+                rul_low_s: r.get(7)?,
+                rul_high_s: r.get(8)?,
+                rms_m_s2: r.get(9)?,
+                peak_m_s2: r.get(10)?,
+                block_peak_m_s2: r.get(11)?,
+                crest_factor: r.get(12)?,
+                kurtosis: r.get(13)?,
+                velocity_rms_m_s: r.get(14)?,
+                high_frequency_rms_m_s2: r.get(15)?,
+                demodulation_rms_m_s2: r.get(16)?,
             })
         })?;
         Ok(rows.collect::<Result<_, _>>()?)
     }
 
     /// Replaces the raw points of `channel` before `before_s` by one point per `bucket_s`
-    /// (level 1: the means, the worst alarm, the last RUL of each bucket), in one
+    /// (level 1: the means, the largest window peak, the worst alarm, the smallest RUL of each bucket), in one
     /// transaction. Returns the raw points removed.
     pub fn downsample(
         &mut self,
@@ -225,9 +273,10 @@ impl TrendStore {
         let tx = self.conn.transaction()?;
         tx.execute(
             "INSERT OR REPLACE INTO points
-             SELECT channel, 1, MIN(t_s), AVG(health_index), MAX(alarm),
+             SELECT channel, 1, MIN(t_s), MIN(stamp_s), AVG(health_index), MAX(alarm),
                     MIN(rul_s), MIN(rul_low_s), MIN(rul_high_s),
-                    AVG(rms), MAX(peak), AVG(kurtosis), AVG(velocity_rms), AVG(high_frequency_rms)
+                    AVG(rms), MAX(peak), AVG(block_peak), AVG(crest_factor), AVG(kurtosis),
+                    AVG(velocity_rms), AVG(high_frequency_rms), AVG(demodulation_rms)
              FROM points WHERE channel = ?1 AND level = 0 AND t_s < ?2
              GROUP BY CAST(t_s / ?3 AS INTEGER)",
             params![channel, before_s, bucket_s],

@@ -9,6 +9,7 @@ pub mod long_diagnosis;
 pub mod long_verdicts;
 pub mod problems;
 pub mod speed_track;
+pub mod trend_feed;
 pub mod window;
 pub mod window_length;
 
@@ -26,5 +27,6 @@ pub use long_diagnosis::{LongDiagnoser, LongResult, LongSlot};
 pub use long_verdicts::{LongVerdict, LongVerdicts};
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
 pub use speed_track::{NoProfile, SpeedTrack};
+pub use trend_feed::{TrendFeed, TrendResume, TrendUpdate};
 pub use window::{hop_stagger, BatchRejected, Continuity, RollingWindow, WindowConfig};
 pub use window_length::{analysis_window_s, WindowLimits};

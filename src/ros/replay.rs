@@ -8,8 +8,10 @@ use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
+use crate::monitor::TrendUpdate;
 use crate::ros::messages::{
-    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses,
+    VibrationBatch,
 };
 use crate::ros::monitor_node::core::MonitorCore;
 use crate::ros::monitor_node::expectations::ExpectationCache;
@@ -61,6 +63,15 @@ pub enum ReplayOutput {
     Diagnostics(DiagnosticArray),
     /// A hop's speed estimated from the vibration (`speed_estimate`).
     SpeedEstimate(ShaftSpeed),
+    /// A channel's trend point (`condition_trend`): the message and the engine's point.
+    Trend(Box<ReplayTrend>),
+}
+
+/// A trend point of a replay.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplayTrend {
+    pub message: ConditionTrend,
+    pub update: TrendUpdate,
 }
 
 /// Counts of a replay.
@@ -112,7 +123,7 @@ pub fn replay(
         match &out {
             ReplayOutput::Severity(_) => stats.reports += 1,
             ReplayOutput::Diagnostics(_) => stats.diagnostics += 1,
-            ReplayOutput::Spectrum(_) | ReplayOutput::SpeedEstimate(_) => {}
+            ReplayOutput::Spectrum(_) | ReplayOutput::SpeedEstimate(_) | ReplayOutput::Trend(_) => {}
         }
         sink(t, out).map_err(|e| e.to_string())
     };
@@ -162,6 +173,13 @@ pub fn replay(
                 if let Some(e) = out.speed_estimate {
                     emit(at, ReplayOutput::SpeedEstimate(e), &mut stats)?;
                 }
+                if let Some(update) = out.trend {
+                    let s = &out.severity;
+                    let message =
+                        ConditionTrend::from_update(&update, &s.header.frame_id, &s.bearing_id);
+                    let trend = ReplayTrend { message, update };
+                    emit(at, ReplayOutput::Trend(Box::new(trend)), &mut stats)?;
+                }
                 emit(at, ReplayOutput::Severity(out.severity), &mut stats)?;
                 for s in out.spectra {
                     emit(at, ReplayOutput::Spectrum(s), &mut stats)?;
@@ -178,7 +196,8 @@ pub fn replay(
 }
 
 /// Writes the monitor's outputs into a bag: `/fault_severity`, `/spectrum`,
-/// `/speed_estimate` and `/diagnostics` with the monitor's QoS, log time = their stamp.
+/// `/speed_estimate`, `/condition_trend` and `/diagnostics` with the monitor's QoS, log
+/// time = their stamp.
 pub struct OutputRecorder {
     writer: BagWriter,
 }
@@ -191,6 +210,7 @@ impl OutputRecorder {
         writer.add_topic::<DiagnosticSpectrum>("/spectrum", OfferedQos::reliable())?;
         writer.add_topic::<DiagnosticArray>(DIAGNOSTICS_TOPIC, OfferedQos::reliable())?;
         writer.add_topic::<ShaftSpeed>("/speed_estimate", OfferedQos::reliable())?;
+        writer.add_topic::<ConditionTrend>("/condition_trend", OfferedQos::reliable())?;
         Ok(OutputRecorder { writer })
     }
 
@@ -201,6 +221,7 @@ impl OutputRecorder {
             ReplayOutput::Spectrum(m) => self.writer.write("/spectrum", time_ns, m),
             ReplayOutput::Diagnostics(m) => self.writer.write(DIAGNOSTICS_TOPIC, time_ns, m),
             ReplayOutput::SpeedEstimate(m) => self.writer.write("/speed_estimate", time_ns, m),
+            ReplayOutput::Trend(t) => self.writer.write("/condition_trend", time_ns, &t.message),
         }
     }
 

@@ -25,7 +25,7 @@ use crate::diagnosis::severity::level_of;
 use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
 use crate::monitor::{
     continuity_problem, Continuity, InputQuality, Latch, LongBlock, LongDiagnoser, LongSlot,
-    LongVerdicts, RollingWindow, SpeedTrack, WindowConfig,
+    LongVerdicts, RollingWindow, SpeedTrack, TrendFeed, TrendUpdate, WindowConfig,
 };
 use crate::ros::diagnostics::AnalysisFailures;
 use crate::ros::messages::builtin_interfaces::Time;
@@ -105,6 +105,8 @@ pub struct HopOutput {
     pub spectra: Vec<DiagnosticSpectrum>,
     /// The speed estimated from the hop's vibration (`speed_estimate`), when estimated.
     pub speed_estimate: Option<ShaftSpeed>,
+    /// The channel's trend point, when one fell due at this hop (`condition_trend`).
+    pub trend: Option<TrendUpdate>,
 }
 
 /// A vibration channel (`frame_id`).
@@ -139,6 +141,9 @@ pub struct Channel {
     /// The sequence of the newest long result read from the slot.
     long_seen: u64,
     long_verdicts: LongVerdicts,
+    /// The channel's trend (`None` only if its settings were refused: see
+    /// [`Channel::set_trend`]).
+    pub trend: Option<TrendFeed>,
 }
 
 /// Problems younger than this show in a channel's /diagnostics message and level [s]
@@ -182,7 +187,22 @@ impl Channel {
             long_slot: LongSlot::default(),
             long_seen: 0,
             long_verdicts: LongVerdicts::default(),
+            trend: TrendFeed::new(s.trend(), s.trend_interval_s, None).ok(),
         }
+    }
+
+    /// Gives the channel its trend feed (a resumed one, or the one a restarted channel
+    /// carries on with), under the settings `s`.
+    pub fn set_trend(&mut self, feed: Option<TrendFeed>, s: &MonitorSettings) {
+        self.trend = match feed {
+            Some(mut f) => {
+                if f.reconfigure(s.trend(), s.trend_interval_s).is_err() {
+                    eprintln!("warning: trend settings not changed (refused by the engine)");
+                }
+                Some(f)
+            }
+            None => TrendFeed::new(s.trend(), s.trend_interval_s, None).ok(),
+        };
     }
 
     /// The long block starts again (window restart, speed or load jump, a hop in orders):
@@ -360,6 +380,11 @@ impl Channel {
         } else {
             Vec::new()
         };
+        // the trend point before the latency is taken: its cost is the hop's
+        let trend = self
+            .trend
+            .as_mut()
+            .and_then(|f| f.on_window(end_s, &block, fs, shaft_hz, bearing).ok().flatten());
         if let Some(arrived) = arrived {
             self.latencies_ms
                 .push(arrived.elapsed().as_secs_f64() * 1e3);
@@ -372,6 +397,7 @@ impl Channel {
             severity,
             spectra,
             speed_estimate,
+            trend,
         })
     }
 

@@ -3,7 +3,8 @@
 //! its hop-latency figures.
 
 use super::analysis::{Channel, PROBLEM_HOLD_S};
-use crate::monitor::{InputQuality, ProblemLevel};
+use crate::monitor::{InputQuality, ProblemLevel, TrendFeed};
+use crate::trend::AlarmStage;
 use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
 
 impl Channel {
@@ -59,6 +60,17 @@ impl Channel {
             }
             _ => (level, message),
         };
+        let (level, message) = match self.trend.as_ref().map(|t| t.stage()) {
+            Some(AlarmStage::Alert) if level != DiagnosticStatus::STALE => (
+                level.max(DiagnosticStatus::WARN),
+                format!("trend: alert (a significant change from the baseline) | {message}"),
+            ),
+            Some(AlarmStage::Danger) if level != DiagnosticStatus::STALE => (
+                level.max(DiagnosticStatus::ERROR),
+                format!("trend: danger (failure is near) | {message}"),
+            ),
+            _ => (level, message),
+        };
         let r = self.last.as_ref();
         let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
             .with_value("fault", r.map_or("none", |r| r.fault))
@@ -103,6 +115,9 @@ impl Channel {
         if let Some(e) = &self.last_error {
             s = s.with_value("last_error", e);
         }
+        if let Some(t) = &self.trend {
+            s = trend_values(s, t);
+        }
         for (key, value) in self.speed.key_values() {
             s = s.with_value(key, value);
         }
@@ -111,4 +126,44 @@ impl Channel {
         }
         s
     }
+}
+
+/// The trend's key values: `trend_stage` (ok / alert / danger, latched), the newest
+/// point's `trend_health_index`, `trend_rul_s` with `trend_rul_low_s` / `trend_rul_high_s`
+/// (s; "nan" where not known), `trend_baseline` (learning n/N points, learned, frozen),
+/// `trend_points` made since the start, `trend_resumed`, `trend_interval_s`, and when
+/// they happened `trend_clock_restarts` and `trend_last_error`.
+fn trend_values(s: DiagnosticStatus, t: &TrendFeed) -> DiagnosticStatus {
+    let p = t.last.as_ref();
+    let f = |v: Option<f64>| v.map_or("nan".to_string(), |v| format!("{v:.0}"));
+    let st = t.engine().state();
+    let need = t.engine().settings().baseline_min_points;
+    let baseline = if st.baseline_frozen {
+        "frozen".to_string()
+    } else if st.baseline.is_some() {
+        format!("learned ({} points, learning)", st.learning.len())
+    } else {
+        format!("learning {}/{need} points", st.learning.len())
+    };
+    let mut s = s
+        .with_value("trend_stage", t.stage().name())
+        .with_value(
+            "trend_health_index",
+            p.and_then(|p| p.health_index)
+                .map_or("nan".to_string(), |h| format!("{h:.2}")),
+        )
+        .with_value("trend_rul_s", f(p.and_then(|p| p.rul.rul_s)))
+        .with_value("trend_rul_low_s", f(p.and_then(|p| p.rul.low_s)))
+        .with_value("trend_rul_high_s", f(p.and_then(|p| p.rul.high_s)))
+        .with_value("trend_baseline", baseline)
+        .with_value("trend_points", t.points)
+        .with_value("trend_resumed", t.resumed)
+        .with_value("trend_interval_s", format!("{:.1}", t.interval_s()));
+    if t.clock_restarts > 0 {
+        s = s.with_value("trend_clock_restarts", t.clock_restarts);
+    }
+    if let Some(e) = &t.last_error {
+        s = s.with_value("trend_last_error", e);
+    }
+    s
 }

@@ -10,7 +10,7 @@ use crate::bearing::Bearing;
 use crate::monitor::{
     check_assembled_batch, check_vibration_batch, hop_stagger, BatchLimits, CheckedBatch,
     Freshness, ImuBatcher, InputProblem, InputQuality, LongDiagnoser, SpeedFilter, SpeedLimits,
-    SpeedTrack, SpeedUnit,
+    SpeedTrack, SpeedUnit, TrendFeed, TrendResume,
 };
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
@@ -40,6 +40,8 @@ pub struct MonitorCore {
     speed_filter: SpeedFilter,
     /// Problems not tied to one channel (speed input, refused channels).
     quality: InputQuality,
+    /// Stored trends to resume, by frame_id, taken when their channel first arrives.
+    trend_resume: BTreeMap<String, TrendResume>,
 }
 
 impl MonitorCore {
@@ -67,7 +69,15 @@ impl MonitorCore {
             imu: ImuBatcher::default(),
             speed_filter: SpeedFilter::default(),
             quality: InputQuality::default(),
+            trend_resume: BTreeMap::new(),
         })
+    }
+
+    /// The stored trends (by frame_id) that channels resume when they first arrive
+    /// (their baseline, stage, degradation model and age; see [`crate::monitor::trend_feed`]).
+    pub fn with_trend_resume(mut self, resume: BTreeMap<String, TrendResume>) -> Self {
+        self.trend_resume = resume;
+        self
     }
 
     /// Diagnoses the channels' long blocks with `long` ([`LongDiagnoser::background`] in
@@ -109,7 +119,17 @@ impl MonitorCore {
             || current.long_block() != self.applied.long_block()
         {
             for (k, c) in self.channels.values_mut().enumerate() {
+                // the trend is the bearing's life: it goes on through a restarted window
+                let trend = c.trend.take();
                 *c = Channel::new(&c.frame_id, current, window_s, hop_stagger(k));
+                c.set_trend(trend, current);
+            }
+        } else if current.trend() != self.applied.trend()
+            || current.trend_interval_s != self.applied.trend_interval_s
+        {
+            for c in self.channels.values_mut() {
+                let trend = c.trend.take();
+                c.set_trend(trend, current);
             }
         }
         self.applied = current.clone();
@@ -244,9 +264,17 @@ impl MonitorCore {
         // hops are staggered by hop_stagger(k) of a hop
         let first_hop_delay = hop_stagger(self.channels.len());
         let bearing = &self.bearing;
+        let resume = &mut self.trend_resume;
         let channel = self.channels.entry(frame.to_string()).or_insert_with(|| {
             let window_s = settings.analysis_window_s(bearing);
-            Channel::new(frame, settings, window_s, first_hop_delay)
+            let mut c = Channel::new(frame, settings, window_s, first_hop_delay);
+            if let Some(r) = resume.remove(frame) {
+                match TrendFeed::new(settings.trend(), settings.trend_interval_s, Some(r)) {
+                    Ok(feed) => c.set_trend(Some(feed), settings),
+                    Err(e) => eprintln!("warning: {frame}: stored trend not resumed: {e}"),
+                }
+            }
+            c
         });
         let batch = match checked {
             Ok(batch) => batch,

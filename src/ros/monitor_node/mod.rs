@@ -26,6 +26,7 @@ pub mod params;
 pub mod pool;
 pub mod speed_estimator;
 pub mod speed_sources;
+pub mod trend_writer;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -42,7 +43,8 @@ use crate::ros::messages::rosgraph_msgs::Clock;
 use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
-    DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
+    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses,
+    VibrationBatch,
 };
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
@@ -52,8 +54,9 @@ use crate::ros::runtime::{cores, runtime, sleep, spawn_spinner};
 use self::clock::MonitorClock;
 use expectations::ExpectationCache;
 use params::{declared, validate, MonitorSettings};
-use pool::{AnalysisPool, Input};
+use pool::{AnalysisPool, Input, Workers};
 use speed_sources::SpeedInput;
+use trend_writer::TrendPersistence;
 
 /// Messages a worker's queue holds per shard before the subscription waits (DDS then
 /// sheds from its keep-last history): one round of batches of the shard's channels.
@@ -72,6 +75,11 @@ struct HopPublishers {
     severity: Publisher<FaultSeverity>,
     spectrum: Publisher<DiagnosticSpectrum>,
     speed_estimate: Publisher<ShaftSpeed>,
+    trend: Publisher<ConditionTrend>,
+    /// Where the trend points are stored (`trend_db`).
+    store: Arc<TrendPersistence>,
+    /// The node's namespace (the store's channel keys).
+    namespace: String,
     json: bool,
     /// Off while the node is not active (hops still queued then are not published).
     active: AtomicBool,
@@ -93,12 +101,28 @@ impl HopPublishers {
                 eprintln!("warning: speed estimate not sent: {e:?}");
             }
         }
+        // the trend message names the hop's channel and bearing
+        let trend = out.trend.map(|u| {
+            let frame = out.severity.header.frame_id.clone();
+            let m = ConditionTrend::from_update(&u, &frame, &out.severity.bearing_id);
+            (frame, u, m)
+        });
         if let Err(e) = self.severity.publish(out.severity) {
             eprintln!("warning: FaultSeverity not sent: {e:?}");
         }
         for s in out.spectra {
             if let Err(e) = self.spectrum.publish(s) {
                 eprintln!("warning: DiagnosticSpectrum not sent: {e:?}");
+            }
+        }
+        if let Some((frame, u, m)) = trend {
+            if self.json {
+                println!("{}", reports::condition_trend_json(&m));
+            }
+            // off the hop path: handed to the store's writer thread, never waited for
+            self.store.submit(&self.namespace, &frame, u);
+            if let Err(e) = self.trend.publish(m) {
+                eprintln!("warning: ConditionTrend not sent: {e:?}");
             }
         }
     }
@@ -127,6 +151,8 @@ pub struct Configured {
     pool: Arc<AnalysisPool>,
     hops: Arc<HopPublishers>,
     diagnostics: Arc<Publisher<DiagnosticArray>>,
+    /// The trend store (its state goes into every channel's /diagnostics status).
+    store: Arc<TrendPersistence>,
     /// The settings it was configured with.
     start: MonitorSettings,
 }
@@ -157,29 +183,40 @@ pub fn configure(node: &mut Node, w: &Wiring) -> anyhow::Result<Configured> {
     // every channel's hop can fall due at once: keep them all until sent
     let out_qos = qos::reliable(qos::DEFAULT_DEPTH.max(2 * start.max_channels));
     let (setup, ros) = (&w.setup, &w.ros);
+    // the stored trends are read here, before any hop (blocking file I/O at configure)
+    let (store, resume) = TrendPersistence::open(&start.trend_db, &setup.namespace);
+    let store = Arc::new(store);
     let hops = Arc::new(HopPublishers {
         severity: publisher(node, setup, ros, "fault_severity", &out_qos)?,
         spectrum: publisher(node, setup, ros, "spectrum", &out_qos)?,
         speed_estimate: publisher(node, setup, ros, "speed_estimate", &out_qos)?,
+        trend: publisher(node, setup, ros, "condition_trend", &out_qos)?,
+        store: Arc::clone(&store),
+        namespace: setup.namespace.clone(),
         json: w.json,
         active: AtomicBool::new(false),
     });
     let sink = Arc::clone(&hops);
     let diagnostics = publisher(node, setup, ros, DIAGNOSTICS_TOPIC, &qos::diagnostics())?;
-    let pool = AnalysisPool::start(
+    let workers = Workers {
+        threads: analysis_threads(&start),
+        queue_depth: SHARD_QUEUE_DEPTH,
+        clock: Arc::clone(&w.clock),
+        sink: Arc::new(move |out| sink.publish(out)),
+    };
+    let pool = AnalysisPool::start_resuming(
         &start,
         Arc::clone(&w.settings),
         &ExpectationCache::start(),
-        analysis_threads(&start),
-        SHARD_QUEUE_DEPTH,
-        Arc::clone(&w.clock),
-        Arc::new(move |out| sink.publish(out)),
+        workers,
+        &resume,
     )
     .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     Ok(Configured {
         pool: Arc::new(pool),
         hops,
         diagnostics: Arc::new(diagnostics),
+        store,
         start,
     })
 }
@@ -249,9 +286,11 @@ pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<A
     let (pool, publisher) = (Arc::clone(&c.pool), Arc::clone(&c.diagnostics));
     let (clock, settings) = (Arc::clone(&w.clock), Arc::clone(&w.settings));
     let (name, namespace) = (setup.name.clone(), setup.namespace.clone());
+    let store = Arc::clone(&c.store);
     tasks.push(w.rt.spawn(async move {
         loop {
-            let array = pool.diagnostics(&name, &namespace, clock.stamp(), clock.now_s());
+            let mut array = pool.diagnostics(&name, &namespace, clock.stamp(), clock.now_s());
+            array.status = array.status.into_iter().map(|s| store.annotate(s)).collect();
             if let Err(e) = publisher.publish(array) {
                 eprintln!("warning: DiagnosticArray not sent: {e:?}");
             }

@@ -14,6 +14,31 @@ pub const SPEED_INPUTS: [&str; 5] = ["shaft_speed", "float64", "joint_state", "t
 /// When hops are analysed in orders (resampled to constant shaft angle).
 pub const ORDER_TRACKING: [&str; 3] = ["auto", "always", "off"];
 
+/// The default trend store: under `$ROS_HOME` (`~/.ros` when unset), where ROS keeps a
+/// node's files (its logs: `$ROS_HOME/log`); expanded by [`trend_db_path`].
+pub const DEFAULT_TREND_DB: &str = "$ROS_HOME/bearing_monitor/trends.sqlite";
+
+/// The file `trend_db` names: `None` for "" (no persistence); a leading `$ROS_HOME` is
+/// the environment's `ROS_HOME`, else `$HOME/.ros`; a leading `~/` is `$HOME/`.
+pub fn trend_db_path(value: &str) -> Option<std::path::PathBuf> {
+    let home = || std::env::var("HOME").unwrap_or_else(|_| ".".into());
+    if value.is_empty() {
+        return None;
+    }
+    let expanded = if let Some(rest) = value.strip_prefix("$ROS_HOME") {
+        let ros_home = std::env::var("ROS_HOME")
+            .ok()
+            .filter(|v| !v.is_empty())
+            .unwrap_or_else(|| format!("{}/.ros", home()));
+        format!("{ros_home}{rest}")
+    } else if let Some(rest) = value.strip_prefix("~/") {
+        format!("{}/{rest}", home())
+    } else {
+        value.to_string()
+    };
+    Some(expanded.into())
+}
+
 /// Every parameter of the monitor with its default (documented in params/monitor.yaml).
 pub fn declared() -> Vec<(&'static str, ParameterValue)> {
     use ParameterValue::{Boolean, Double, Integer, String as Str};
@@ -55,6 +80,10 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("warn_defect_um", Double(5.0)),
         ("analysis_threads", Integer(0)),
         ("lifecycle", Boolean(false)),
+        ("trend_interval_s", Double(10.0)),
+        ("trend_db", Str(DEFAULT_TREND_DB.into())),
+        ("trend_failure_peak_g", Double(20.0)),
+        ("trend_prior_life_s", Double(8340.0)),
     ]
 }
 
@@ -126,6 +155,14 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("speed_input", Str(s)) if !SPEED_INPUTS.contains(&s.as_str()) => Err(format!(
             "speed_input must be one of {SPEED_INPUTS:?}, got {s:?}"
         )),
+        ("trend_interval_s", Double(v)) => positive(name, *v, 86_400.0),
+        ("trend_failure_peak_g", Double(v)) => positive(name, *v, 1e4),
+        ("trend_prior_life_s", Double(v)) if !(v.is_finite() && (60.0..=1e10).contains(v)) => {
+            Err(format!("trend_prior_life_s must be 60 ..= 1e10 s, got {v}"))
+        }
+        ("trend_db", Str(s)) if s.chars().any(char::is_control) || s.len() > 4096 => Err(
+            format!("trend_db must be a file path (<= 4096 characters, no control characters) or \"\", got {s:?}"),
+        ),
         ("imu_axis", Str(s)) => ImuAxis::parse(s)
             .map(|_| ())
             .map_err(|e| format!("{name}: {e}")),
@@ -247,6 +284,14 @@ pub struct MonitorSettings {
     pub analysis_threads: usize,
     /// Start as a managed (lifecycle) node, unconfigured (start-up only).
     pub lifecycle: bool,
+    /// Data time between two trend points of a channel [s].
+    pub trend_interval_s: f64,
+    /// The trend store (see [`trend_db_path`]; "" = none; start-up only).
+    pub trend_db: String,
+    /// The failure threshold on a window's peak [g] (RUL is the time to it).
+    pub trend_failure_peak_g: f64,
+    /// The typical life the RUL's population prior expects [s].
+    pub trend_prior_life_s: f64,
 }
 
 impl Default for MonitorSettings {
@@ -289,6 +334,10 @@ impl Default for MonitorSettings {
             warn_defect_um: 5.0,
             analysis_threads: 0,
             lifecycle: false,
+            trend_interval_s: 10.0,
+            trend_db: String::new(),
+            trend_failure_peak_g: 20.0,
+            trend_prior_life_s: 8340.0,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
@@ -336,6 +385,19 @@ impl MonitorSettings {
             interval_s: self.long_block_interval_s,
             min_s: 2.0 * self.window_s,
             max_speed_change: self.order_tracking_speed_change,
+        }
+    }
+
+    /// The trend engine's settings: one point every `trend_interval_s`, failure at
+    /// `trend_failure_peak_g`, the population prior's life `trend_prior_life_s`; the
+    /// rest as docs/trends.md (counts in points).
+    pub fn trend(&self) -> crate::trend::TrendSettings {
+        crate::trend::TrendSettings {
+            prior_life_s: self.trend_prior_life_s,
+            ..crate::trend::TrendSettings::new(
+                self.trend_interval_s,
+                self.trend_failure_peak_g * crate::io::femto::STANDARD_GRAVITY_M_S2,
+            )
         }
     }
 
@@ -399,6 +461,10 @@ impl NodeSettings for MonitorSettings {
             ("warn_defect_um", Double(v)) => self.warn_defect_um = *v,
             ("analysis_threads", Integer(n)) => self.analysis_threads = (*n).clamp(0, 256) as usize,
             ("lifecycle", Boolean(b)) => self.lifecycle = *b,
+            ("trend_interval_s", Double(v)) => self.trend_interval_s = *v,
+            ("trend_db", Str(s)) => self.trend_db.clone_from(s),
+            ("trend_failure_peak_g", Double(v)) => self.trend_failure_peak_g = *v,
+            ("trend_prior_life_s", Double(v)) => self.trend_prior_life_s = *v,
             _ => {}
         }
     }

@@ -9,7 +9,7 @@
 //! `max_channels` is split between the shards (worker k holds at most its share; a new
 //! channel beyond all shares is refused by worker 0's core, naming worker 0's share).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
@@ -26,7 +26,7 @@ use super::clock::MonitorClock;
 use super::core::MonitorCore;
 use super::expectations::ExpectationCache;
 use super::params::MonitorSettings;
-use crate::monitor::LongDiagnoser;
+use crate::monitor::{LongDiagnoser, TrendResume};
 
 /// One input message with its wall-clock arrival (the start of the hop latency).
 pub enum Input {
@@ -64,6 +64,14 @@ impl Input {
 /// Where hop outputs go (called on the worker thread that analysed the hop).
 pub type HopSink = Arc<dyn Fn(HopOutput) + Send + Sync>;
 
+/// The worker threads of a pool: how many, their queue depth, their clock, their sink.
+pub struct Workers {
+    pub threads: usize,
+    pub queue_depth: usize,
+    pub clock: Arc<MonitorClock>,
+    pub sink: HopSink,
+}
+
 struct Shard {
     core: Arc<Mutex<MonitorCore>>,
     queue: mpsc::Sender<Input>,
@@ -99,6 +107,31 @@ impl AnalysisPool {
         clock: Arc<MonitorClock>,
         sink: HopSink,
     ) -> Result<AnalysisPool, String> {
+        let resume = BTreeMap::new();
+        let workers = Workers {
+            threads,
+            queue_depth,
+            clock,
+            sink,
+        };
+        AnalysisPool::start_resuming(start, settings, cache, workers, &resume)
+    }
+
+    /// [`start`](Self::start) with stored trends to resume (by frame_id; each shard's
+    /// core resumes those of the channels it is given).
+    pub fn start_resuming(
+        start: &MonitorSettings,
+        settings: Arc<Mutex<MonitorSettings>>,
+        cache: &ExpectationCache,
+        workers: Workers,
+        resume: &BTreeMap<String, TrendResume>,
+    ) -> Result<AnalysisPool, String> {
+        let Workers {
+            threads,
+            queue_depth,
+            clock,
+            sink,
+        } = workers;
         let n = threads.clamp(1, start.max_channels.max(1));
         let mut shards = Vec::with_capacity(n);
         for k in 0..n {
@@ -106,7 +139,8 @@ impl AnalysisPool {
             // each shard has its own long-block worker, of low priority (hops first)
             let core = Arc::new(Mutex::new(
                 MonitorCore::new(shard_settings(start, share), cache.clone())?
-                    .with_long_diagnoser(LongDiagnoser::background()),
+                    .with_long_diagnoser(LongDiagnoser::background())
+                    .with_trend_resume(resume.clone()),
             ));
             let (queue, rx) = mpsc::channel(queue_depth.max(1));
             let worker = Worker {

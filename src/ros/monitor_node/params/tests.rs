@@ -58,6 +58,10 @@ fn every_parameter_with_an_invalid_value_has_a_refusal() {
         ("alarm_clear_hops", Integer(5000)),
         ("warn_defect_um", d(0.0)),
         ("analysis_threads", Integer(-1)),
+        ("trend_interval_s", d(0.0)),
+        ("trend_db", Str("trends\n.sqlite".into())),
+        ("trend_failure_peak_g", d(-20.0)),
+        ("trend_prior_life_s", d(1.0)),
     ];
     for (name, value) in &refused {
         let reason = validate(name, value).expect_err(name);
@@ -73,4 +77,20 @@ fn every_parameter_with_an_invalid_value_has_a_refusal() {
             "{name} has no refusal test"
         );
     }
+}
+
+#[test]
+fn the_trend_store_defaults_under_ros_home() {
+    let s = MonitorSettings::default();
+    assert_eq!(s.trend_db, DEFAULT_TREND_DB);
+    assert_eq!(trend_db_path(""), None);
+    assert_eq!(
+        trend_db_path("/var/lib/x.sqlite").as_deref(),
+        Some(std::path::Path::new("/var/lib/x.sqlite"))
+    );
+    // $ROS_HOME or ~/.ros: the path ends the same way, absolute when HOME is
+    let p = trend_db_path(DEFAULT_TREND_DB).unwrap();
+    assert!(p.ends_with("bearing_monitor/trends.sqlite"), "{p:?}");
+    assert!(!p.to_string_lossy().contains('$'), "{p:?}");
+    assert!(crate::trend::TrendEngine::new(s.trend()).is_ok());
 }
