@@ -18,7 +18,7 @@
 //!   by one mean point per `bucket_s` (`level` 1). docs/trends.md gives the measured
 //!   bytes per channel-year.
 
-use crate::trend::{AlarmStage, EngineState, TrendPoint};
+use crate::trend::{AlarmStage, EngineState, Indicators, TrendPoint};
 use rusqlite::{params, Connection, OptionalExtension};
 use std::path::Path;
 use thiserror::Error;
@@ -66,6 +66,24 @@ pub struct StoredPoint {
     pub velocity_rms_m_s: f64,
     pub high_frequency_rms_m_s2: f64,
     pub demodulation_rms_m_s2: f64,
+}
+
+impl StoredPoint {
+    /// The point's indicators as the engine took them (SQLite keeps the f64 exactly;
+    /// the family lines are not stored).
+    pub fn indicators(&self) -> Indicators {
+        Indicators {
+            rms_m_s2: self.rms_m_s2,
+            peak_m_s2: self.peak_m_s2,
+            block_peak_m_s2: self.block_peak_m_s2,
+            crest_factor: self.crest_factor,
+            kurtosis: self.kurtosis,
+            velocity_rms_m_s: self.velocity_rms_m_s,
+            high_frequency_rms_m_s2: self.high_frequency_rms_m_s2,
+            demodulation_rms_m_s2: self.demodulation_rms_m_s2,
+            family_lines_m2_s4: None,
+        }
+    }
 }
 
 /// What a channel resumes from: the engine's state after its last stored point and the

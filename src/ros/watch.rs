@@ -1,5 +1,6 @@
 //! `bearing_watch`: a live view of what a monitor publishes. Subscribes to
-//! `fault_severity` and `/diagnostics`, prints one compact line per update and a summary
+//! `fault_severity`, `condition_trend` and `/diagnostics`, prints one compact line per
+//! update (a `trend_status` line for the trend keys of a status) and a summary
 //! after `duration_s`.
 
 use std::cell::RefCell;
@@ -13,7 +14,7 @@ use crate::ros::args::RosArgs;
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::endpoints::subscription;
 use crate::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
-use crate::ros::messages::FaultSeverity;
+use crate::ros::messages::{ConditionTrend, FaultSeverity};
 use crate::ros::node::NodeSetup;
 use crate::ros::qos;
 use crate::ros::runtime::{runtime, spawn_spinner};
@@ -53,6 +54,54 @@ struct Summary {
     failures: Option<String>,
 }
 
+/// The line of one ConditionTrend: `trend <frame> stage=... health_index=... rul_s=...
+/// rul_low_s=... rul_high_s=... rms=... peak=... baseline_frozen=... stamp=...`.
+pub fn trend_line(m: &ConditionTrend) -> String {
+    let stage = ["ok", "alert", "danger"]
+        .get(usize::from(m.alarm_stage))
+        .unwrap_or(&"?");
+    let rms = m.indicator_values.first().copied().unwrap_or(f64::NAN);
+    format!(
+        "trend {} stage={stage} health_index={:.2} rul_s={:.0} rul_low_s={:.0} rul_high_s={:.0} rms_m_s2={rms:.3} peak_m_s2={:.2} baseline_frozen={} rpm={:.1} stamp={:.3}",
+        m.header.frame_id,
+        m.health_index,
+        m.rul_s,
+        m.rul_low_s,
+        m.rul_high_s,
+        m.peak_m_s2,
+        m.baseline_frozen,
+        m.shaft_rpm,
+        m.header.stamp.to_seconds()
+    )
+}
+
+/// The trend keys of a monitor's channel status, as one `trend_status` line (`None`
+/// without them).
+pub fn trend_status_line(st: &DiagnosticStatus) -> Option<String> {
+    st.value("trend_stage")?;
+    let keys = [
+        "trend_stage",
+        "trend_health_index",
+        "trend_rul_s",
+        "trend_rul_low_s",
+        "trend_rul_high_s",
+        "trend_baseline",
+        "trend_points",
+        "trend_resumed",
+        "trend_points_stored",
+        "trend_points_not_stored",
+        "trend_store_write_ms",
+        "trend_store_write_max_ms",
+    ];
+    let mut line = format!("trend_status hw={}", st.hardware_id);
+    for k in keys {
+        if let Some(v) = st.value(k) {
+            line.push_str(&format!(" {k}={}", v.replace(' ', "_")));
+        }
+    }
+    Some(line)
+}
+
 /// Watches for `duration_s` seconds, then prints the summary.
 pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()> {
     let setup = NodeSetup::resolve("bearing_watch", ros, domain_id, &[], &|_, _| Ok(()))?;
@@ -71,6 +120,13 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         ros,
         DIAGNOSTICS_TOPIC,
         &qos::diagnostics(),
+    )?;
+    let trend = subscription::<ConditionTrend>(
+        &mut node,
+        &setup,
+        ros,
+        "condition_trend",
+        &qos::reliable(qos::DEFAULT_DEPTH),
     )?;
     let rt = runtime(1)?;
     spawn_spinner(&rt, &mut node)?;
@@ -120,14 +176,24 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
                             let v = |k| st.value(k).unwrap_or("-");
                             println!("[{t:6.1}s] latency hw={} hop_latency_p50_ms={} hop_latency_p99_ms={p99} hop_latency_max_ms={} hops={}", st.hardware_id, v("hop_latency_p50_ms"), v("hop_latency_max_ms"), v("hops"));
                         }
+                        if let Some(line) = trend_status_line(st) {
+                            println!("[{t:6.1}s] {line}");
+                        }
                         *summary.borrow_mut().levels.entry(level_name(st.level)).or_default() += 1;
                     }
                 }
                 futures::future::ready(())
             })
     };
+    let trends = trend.async_stream().for_each(move |r| {
+        if let Ok((m, _)) = r {
+            let t = started.elapsed().as_secs_f64();
+            println!("[{t:6.1}s] {}", trend_line(&m));
+        }
+        futures::future::ready(())
+    });
     rt.block_on(async {
-        let both = futures::future::join(severities, diagnostics);
+        let both = futures::future::join3(severities, diagnostics, trends);
         let _ = tokio::time::timeout(Duration::from_secs_f64(duration_s.max(0.1)), both).await;
     });
     let s = summary.borrow();
