@@ -42,6 +42,8 @@ mkdir -p "$OUT"
 DATA="${BEARING_DATA_DIR:-$ROOT/../shared/data}"
 export ROS_DOMAIN_ID=17
 export ROS_DISTRO=jazzy
+# the monitors' default trend store ($ROS_HOME/bearing_monitor/trends.sqlite) in OUT
+export ROS_HOME="$OUT/ros_home"
 
 cat > "$OUT/params.yaml" <<'YAML'
 /**:
@@ -136,6 +138,7 @@ run_json() {
     local status=0 bin="${CARGO_TARGET_DIR:-$ROOT/target}/debug" sim_pid mon_pid
     echo "== scenario json"
     ROS_DOMAIN_ID=19 "$bin/bearing_monitor" --json --ros-args --params-file params/monitor.yaml -r __ns:=/json \
+        -p trend_interval_s:=1.0 -p trend_db:="$OUT/trends-json.sqlite" \
         > "$OUT/monitor-json.out" 2> "$OUT/monitor-json.err" &
     mon_pid=$!
     ROS_DOMAIN_ID=19 "$bin/bearing_sim" --duration-s 300 --ros-args --params-file params/sim.yaml -r __ns:=/json \

@@ -37,6 +37,8 @@ def read_json(path):
         for line in f:
             if line.startswith("{"):
                 obj = json.loads(line)
+                if "condition_trend" in obj:
+                    continue  # trend points: checked by monitor_json_interop.py
                 if "spectrum_summary" in obj:
                     s = obj["spectrum_summary"]
                     st = s["header"]["stamp"]

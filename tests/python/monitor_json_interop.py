@@ -12,7 +12,10 @@ test-ros.sh starts `bearing_monitor --json` (stdout to --json-file) fed by beari
     peak, line names and frequencies), both RAW and ENVELOPE exist per report, and the
     marked lines are the severity's kinematics (FR = rpm/60, BPFI = bpfi_hz, 2xBPFI ...);
   - each /diagnostics status of the monitor agrees with the JSON report its `hops` count
-    names (fault, level, confidence, shaft_rpm, expected_bpfi_hz as formatted).
+    names (fault, level, confidence, shaft_rpm, expected_bpfi_hz as formatted);
+  - every ConditionTrend received (test-ros.sh sets trend_interval_s: 1) equals its JSON
+    line (`{"condition_trend": ...}`, same stamp) in every field, arrays included, and
+    /diagnostics carries the trend keys (trend_stage, trend_rul_s, trend_db, ...).
 Prints one line per check and 'N passed, N failed'; exit 1 when any failed.
 """
 
@@ -26,7 +29,7 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from bearing_monitor_msgs.msg import DiagnosticSpectrum, FaultSeverity
+from bearing_monitor_msgs.msg import ConditionTrend, DiagnosticSpectrum, FaultSeverity
 from diagnostic_msgs.msg import DiagnosticArray
 from checklist import Checklist  # tests/python/checklist.py
 
@@ -36,6 +39,9 @@ MONITOR_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
 SCALAR_FIELDS = ["bearing_id", "shaft_rpm", "bpfi_hz", "bpfo_hz", "bsf_hz", "ftf_hz", "fault", "confidence",
                  "severity_index", "level", "equivalent_defect_um", "calibrated", "velocity_rms_mm_s", "iso_zone"]
 ARRAY_FIELDS = ["expected_line_names", "expected_line_hz", "expected_line_amplitude", "measured_line_amplitude"]
+TREND_SCALARS = ["bearing_id", "shaft_rpm", "peak_m_s2", "baseline_frozen", "health_index", "alarm_stage",
+                 "rul_s", "rul_low_s", "rul_high_s", "failure_peak_m_s2"]
+TREND_ARRAYS = ["indicator_names", "indicator_values", "baseline_level", "baseline_log_scatter"]
 
 
 def key_of(stamp):
@@ -50,14 +56,18 @@ def status_level(st):
     return st.level[0] if isinstance(st.level, (bytes, bytearray)) else int(st.level)
 
 
-def read_json(path):
+def read_json(path, trends=None):
     severities, spectra = [], {}
     with open(path, encoding="utf-8") as f:
         for line in f:
             if not line.startswith("{"):
                 continue
             obj = json.loads(line)
-            if "spectrum_summary" in obj:
+            if "condition_trend" in obj:
+                if trends is not None:
+                    t = obj["condition_trend"]
+                    trends[key_of(t["header"]["stamp"])] = t
+            elif "spectrum_summary" in obj:
                 s = obj["spectrum_summary"]
                 spectra[(key_of(s["header"]["stamp"]), s["kind"])] = s
             else:
@@ -87,6 +97,33 @@ def severity_differences(msg, js):
     return diff
 
 
+def nan_none(x):
+    """NaN (not known) is `null` in JSON; bools as bools; rclpy's byte/uint8 as int."""
+    if isinstance(x, float) and math.isnan(x):
+        return None
+    if isinstance(x, (bytes, bytearray)):
+        return x[0]
+    return x
+
+
+def trend_differences(msg, js):
+    """Names (with both values) of the fields where a ConditionTrend and its JSON line differ."""
+    diff = []
+    if msg.header.frame_id != js["header"]["frame_id"]:
+        diff.append(("header.frame_id", msg.header.frame_id, js["header"]["frame_id"]))
+    for f in TREND_SCALARS:
+        a, b = nan_none(getattr(msg, f)), js[f]
+        if f == "baseline_frozen":
+            a = bool(a)
+        if a != b:
+            diff.append((f, a, b))
+    for f in TREND_ARRAYS:
+        a, b = [nan_none(x) for x in getattr(msg, f)], js[f]
+        if a != b:
+            diff.append((f, a, b))
+    return diff
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ns", default="/json")
@@ -99,7 +136,8 @@ def main():
 
     rclpy.init()
     node = Node("monitor_json_peer")
-    got = {"sev": [], "spec": [], "diag": []}
+    got = {"sev": [], "spec": [], "diag": [], "trend": []}
+    node.create_subscription(ConditionTrend, f"{args.ns}/condition_trend", got["trend"].append, MONITOR_QOS)
     node.create_subscription(FaultSeverity, f"{args.ns}/fault_severity", got["sev"].append, MONITOR_QOS)
     node.create_subscription(DiagnosticSpectrum, f"{args.ns}/spectrum", got["spec"].append, MONITOR_QOS)
     node.create_subscription(DiagnosticArray, "/diagnostics", got["diag"].append, MONITOR_QOS)
@@ -118,7 +156,8 @@ def main():
     node.destroy_node()
     rclpy.shutdown()
 
-    js_sev, js_spec = read_json(args.json_file)
+    js_trend = {}
+    js_sev, js_spec = read_json(args.json_file, js_trend)
     by_stamp = {key_of(j["header"]["stamp"]): j for j in js_sev}
     check("JSON lines have distinct stamps", len(by_stamp) == len(js_sev), f"{len(js_sev)} lines")
 
@@ -197,6 +236,24 @@ def main():
     check("at least 5 /diagnostics statuses of the monitor compared", checked >= 5, checked)
     check("/diagnostics agrees with the JSON report of its hop (fault, level, confidence, rpm, bpfi)",
           checked and not status_errors, status_errors[:2])
+
+    trends = got["trend"]
+    check("at least 3 ConditionTrend received", len(trends) >= 3, len(trends))
+    missing = [key_of(m.header.stamp) for m in trends if key_of(m.header.stamp) not in js_trend]
+    check("every received ConditionTrend has a JSON line with its stamp", trends and not missing, missing[:3])
+    tdiffs = [(key_of(m.header.stamp), d) for m in trends if key_of(m.header.stamp) in js_trend
+              for d in [trend_differences(m, js_trend[key_of(m.header.stamp)])] if d]
+    check("received ConditionTrend equal the JSON lines field by field", trends and not tdiffs, tdiffs[:2])
+    check("ConditionTrend carries the 7 indicators (> 0) and the 20 g threshold",
+          trends and all(len(m.indicator_values) == 7 and min(m.indicator_values) > 0
+                         and abs(m.failure_peak_m_s2 - 196.133) < 1e-9 for m in trends))
+    keyed = [{kv.key: kv.value for kv in st.values} for st in statuses]
+    with_trend = [v for v in keyed if "trend_stage" in v]
+    check("/diagnostics carries the trend keys (stage, RUL and bounds, baseline, store)",
+          with_trend and all(k in with_trend[-1] for k in
+                             ["trend_stage", "trend_rul_s", "trend_rul_low_s", "trend_rul_high_s",
+                              "trend_health_index", "trend_baseline", "trend_db", "trend_points_stored"]),
+          with_trend[-1] if with_trend else keyed[-1:])
 
     return check.summary("monitor_json_interop")
 
