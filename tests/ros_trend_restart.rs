@@ -12,6 +12,8 @@
 //! Must run inside launch-scripts/netns-run.sh:
 //!
 //!     launch-scripts/netns-run.sh cargo test --test ros_trend_restart -- --nocapture
+//!
+//! (BEARING_TEST_TREND_DB_OUT=FILE keeps the store.)
 
 mod common;
 
@@ -212,4 +214,9 @@ fn a_monitor_killed_mid_write_resumes_its_baseline_stage_and_history() {
     assert!(!trends.is_empty(), "no ConditionTrend received");
     println!("{}", trends[trends.len() - 1].text);
     drop(sim_node);
+    // BEARING_TEST_TREND_DB_OUT=FILE keeps the store (for `bearing trend --db FILE --plot`)
+    if let Ok(keep) = std::env::var("BEARING_TEST_TREND_DB_OUT") {
+        drop(_m);
+        std::fs::copy(&db, &keep).expect("copy the store");
+    }
 }

@@ -17,3 +17,4 @@ pub mod speed_estimate;
 pub mod trend;
 mod trend_plot;
 pub mod trend_score;
+pub mod trend_sources;

@@ -47,13 +47,30 @@ pub struct TrendArgs {
     /// Worker threads (default: the cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Show what a trend store (SQLite file) holds: one JSON line per stored point of
-    /// every channel (no folder then).
-    #[arg(long)]
+    /// Show what a trend store (a monitor's `trend_db`, SQLite) holds: one JSON line per
+    /// stored point of every channel, with --plot one PNG per channel (no folder then).
+    #[arg(long, conflicts_with = "bag")]
     pub db: Option<PathBuf>,
     /// With --db: also export the stored points as CSV.
     #[arg(long, requires = "db")]
     pub csv: Option<PathBuf>,
+    /// The monitor's trend from a bag (rosbag2 MCAP) of a recorded accelerometer topic:
+    /// the monitor run offline on it (as `bearing replay`), its trend points per channel
+    /// (`-p trend_interval_s:=...`; the bearing is the monitor's `bearing` parameter).
+    #[arg(long)]
+    pub bag: Option<PathBuf>,
+    /// With --bag: the vibration topic (VibrationBatch, or Imu with vibration_input:=imu).
+    #[arg(long, default_value = "/vibration", requires = "bag")]
+    pub vibration_topic: String,
+    /// With --bag: the speed topic (default after speed_input, as `bearing replay`).
+    #[arg(long, requires = "bag")]
+    pub speed_topic: Option<String>,
+    /// With --bag: a monitor parameter file (e.g. params/monitor.yaml).
+    #[arg(long, requires = "bag")]
+    pub params_file: Option<PathBuf>,
+    /// With --bag: a monitor parameter NAME:=VALUE (repeatable; overrides the file).
+    #[arg(short = 'p', long = "param", value_name = "NAME:=VALUE", requires = "bag")]
+    pub params: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -244,35 +261,6 @@ pub fn summary_line(points: &[TrendPoint]) -> SummaryLine {
     }
 }
 
-/// `bearing trend --db FILE [--csv OUT]`: every stored point, as JSON lines and CSV.
-fn show_store(db: &Path, csv: Option<&Path>) -> Result<()> {
-    if !db.is_file() {
-        bail!("{}: no such trend store", db.display());
-    }
-    let store = crate::io::trend_store::TrendStore::open(db)
-        .with_context(|| format!("opening {}", db.display()))?;
-    let mut writer = match csv {
-        Some(path) => Some(
-            ::csv::Writer::from_path(path)
-                .with_context(|| format!("creating {}", path.display()))?,
-        ),
-        None => None,
-    };
-    let mut out = std::io::stdout().lock();
-    for channel in store.channels()? {
-        for p in store.points(&channel)? {
-            writeln!(out, "{}", serde_json::to_string(&p)?)?;
-            if let Some(w) = writer.as_mut() {
-                w.serialize(&p)?;
-            }
-        }
-    }
-    if let Some(mut w) = writer {
-        w.flush()?;
-    }
-    Ok(())
-}
-
 /// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
 pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
     let name = dir.file_name()?.to_str()?;
@@ -290,7 +278,10 @@ pub fn run(args: &TrendArgs) -> Result<()> {
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if let Some(db) = &args.db {
-        return show_store(db, args.csv.as_deref());
+        return super::trend_sources::show_store(args, db);
+    }
+    if let Some(bag) = &args.bag {
+        return super::trend_sources::run_bag(args, bag);
     }
     if args.score {
         return super::trend_score::run(args, threads);
@@ -325,6 +316,7 @@ pub fn run(args: &TrendArgs) -> Result<()> {
             baseline: run.baseline.as_ref(),
             failure_peak_g: args.failure_peak_g,
             alert_health_index: run.settings.alert_health_index,
+            life_complete: true,
         };
         super::trend_plot::plot(path, &ctx, &run.points)?;
     }

@@ -36,6 +36,9 @@ pub struct PlotContext<'a> {
     pub baseline: Option<&'a Baseline>,
     pub failure_peak_g: f64,
     pub alert_health_index: f64,
+    /// The last point is the end of the life (a run to failure): the RUL's truth is
+    /// drawn. Not for a bearing still running (a store, a bag).
+    pub life_complete: bool,
 }
 
 pub fn plot(path: &Path, ctx: &PlotContext, points: &[TrendPoint]) -> Result<()> {
@@ -53,7 +56,7 @@ pub fn plot(path: &Path, ctx: &PlotContext, points: &[TrendPoint]) -> Result<()>
     levels_panel(&panels[0], ctx, points, end_min)?;
     ratios_panel(&panels[1], ctx, points, end_min)?;
     health_panel(&panels[2], ctx, points, end_min)?;
-    rul_panel(&panels[3], points, end_min)?;
+    rul_panel(&panels[3], points, end_min, ctx.life_complete)?;
     root.present()
         .with_context(|| format!("writing plot {}", path.display()))?;
     Ok(())
@@ -113,7 +116,7 @@ where
         * 0.7;
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "acceleration [g], worse axis: RMS and block peak (shock-trimmed, 5-point medians) with baseline bands (+-3 scatter), window peak, failure threshold",
+            "acceleration [g] (FEMTO: the worse axis): RMS and block peak (shock-trimmed, 5-point medians) with baseline bands (+-3 scatter), window peak, failure threshold",
             ("sans-serif", 16),
         )
         .margin(10)
@@ -291,16 +294,27 @@ fn rul_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     points: &[TrendPoint],
     end_min: f64,
+    life_complete: bool,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let end_s = points.last().map_or(0.0, |p| p.t_s);
-    let top = 2.0 * end_min;
+    // a life still running: room for the estimates (the truth is not known)
+    let estimates = points.iter().filter_map(|p| p.rul.rul_s).fold(0.0, f64::max) / 60.0;
+    let top = if life_complete {
+        2.0 * end_min
+    } else {
+        (1.3 * estimates).max(2.0 * end_min)
+    };
     let clip = |v: f64| (v / 60.0).min(top);
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band, truth",
+            if life_complete {
+                "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band, truth"
+            } else {
+                "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band"
+            },
             ("sans-serif", 16),
         )
         .margin(10)
@@ -340,13 +354,15 @@ where
         ))?
         .label("estimate")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLOURS[0].stroke_width(2)));
-    chart
-        .draw_series(LineSeries::new(
-            [(0.0, clip(end_s)), (end_min, 0.0)],
-            BLACK.stroke_width(2),
-        ))?
-        .label("truth (end of life at the last snapshot)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    if life_complete {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, clip(end_s)), (end_min, 0.0)],
+                BLACK.stroke_width(2),
+            ))?
+            .label("truth (end of life at the last snapshot)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
