@@ -315,6 +315,14 @@ impl TrendStore {
         Ok(())
     }
 
+    /// Caps the file at `pages` pages (`PRAGMA max_page_count`, this connection only):
+    /// past it a commit fails with `SQLITE_FULL` as on a full disk (to test that path).
+    pub fn limit_pages(&self, pages: u64) -> Result<(), StoreError> {
+        self.conn
+            .query_row(&format!("PRAGMA max_page_count = {pages}"), [], |_| Ok(()))?;
+        Ok(())
+    }
+
     /// `PRAGMA integrity_check`: "ok" for a sound file.
     pub fn integrity_check(&self) -> Result<String, StoreError> {
         Ok(self

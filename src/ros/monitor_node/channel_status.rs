@@ -137,13 +137,19 @@ fn trend_values(s: DiagnosticStatus, t: &TrendFeed) -> DiagnosticStatus {
     let p = t.last.as_ref();
     let f = |v: Option<f64>| v.map_or("nan".to_string(), |v| format!("{v:.0}"));
     let st = t.engine().state();
-    let need = t.engine().settings().baseline_min_points;
+    let (need, most) = (
+        t.engine().settings().baseline_min_points,
+        t.engine().settings().baseline_max_points,
+    );
+    let n = st.learning.len();
     let baseline = if st.baseline_frozen {
         "frozen".to_string()
-    } else if st.baseline.is_some() {
-        format!("learned ({} points, learning)", st.learning.len())
+    } else if st.baseline.is_none() {
+        format!("learning {n}/{need} points")
+    } else if st.stage == AlarmStage::Ok {
+        format!("learned from {n} points, frozen at {most}")
     } else {
-        format!("learning {}/{need} points", st.learning.len())
+        format!("learned from {n} points, paused while alarmed")
     };
     let mut s = s
         .with_value("trend_stage", t.stage().name())

@@ -77,8 +77,17 @@ impl TrendWriter {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("trend_db: creating {}", dir.display()))?;
         }
-        let mut store = TrendStore::open(path)
+        let store = TrendStore::open(path)
             .with_context(|| format!("trend_db: opening {}", path.display()))?;
+        TrendWriter::start(store, path, namespace)
+    }
+
+    /// [`open`](Self::open) on a store already open.
+    pub fn start(
+        mut store: TrendStore,
+        path: &Path,
+        namespace: &str,
+    ) -> anyhow::Result<(TrendWriter, BTreeMap<String, TrendResume>)> {
         let prefix = store_key(namespace, "");
         let mut resume = BTreeMap::new();
         for key in store.channels()? {
@@ -226,5 +235,72 @@ impl TrendPersistence {
                 s
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::monitor::TrendFeed;
+    use crate::trend::TrendSettings;
+
+    fn update(feed: &mut TrendFeed, k: usize) -> TrendUpdate {
+        let bearing = crate::bearing::Catalog::builtin().get("SKF-6205").unwrap();
+        let w: Vec<f64> = (0..4096)
+            .map(|i| ((i * 7919 + k * 104_729) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let end = 100.0 + 10.0 * k as f64;
+        feed.on_window(end, &w, 12_000.0, 30.0, bearing).unwrap().unwrap()
+    }
+
+    fn wait_for(writer: &TrendWriter, done: impl Fn(&StoreHealth) -> bool) -> StoreHealth {
+        for _ in 0..500 {
+            let h = writer.health();
+            if done(&h) {
+                return h;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        writer.health()
+    }
+
+    /// A full disk (the file capped with max_page_count): the commit fails, the point
+    /// is counted as not stored, /diagnostics turns WARN and says why; nothing panics,
+    /// and what was committed before resumes.
+    #[test]
+    fn a_full_store_is_a_warn_in_diagnostics_and_keeps_what_was_committed() {
+        let dir = std::env::temp_dir().join(format!("trend-writer-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let path = dir.join("sub/trends.sqlite");
+        let mut feed = TrendFeed::new(TrendSettings::new(10.0, 196.133), 10.0, None).unwrap();
+        let (writer, resume) = TrendWriter::open(&path, "/line1").unwrap();
+        assert!(resume.is_empty() && path.exists(), "the folder and file are created");
+        writer.submit(store_key("/line1", "de"), update(&mut feed, 0));
+        let h = wait_for(&writer, |h| h.written == 1);
+        assert!(h.written == 1 && h.error.is_none(), "{h:?}");
+        let ok = writer.annotate(DiagnosticStatus::new(DiagnosticStatus::OK, "m", "fine", "de"));
+        assert_eq!(ok.level, DiagnosticStatus::OK);
+        assert_eq!(ok.value("trend_points_stored"), Some("1"));
+        drop(writer);
+
+        // the same file, now full
+        let store = TrendStore::open(&path).unwrap();
+        let pages: u64 = std::fs::metadata(&path).unwrap().len() / 4096 + 1;
+        store.limit_pages(pages).unwrap();
+        let (writer, resume) = TrendWriter::start(store, &path, "/line1").unwrap();
+        assert_eq!(resume.len(), 1, "the committed channel resumes");
+        for k in 1..200 {
+            writer.submit(store_key("/line1", "de"), update(&mut feed, k));
+        }
+        let h = wait_for(&writer, |h| h.failed > 0);
+        assert!(h.failed > 0, "{h:?}");
+        let s = writer.annotate(DiagnosticStatus::new(DiagnosticStatus::OK, "m", "fine", "de"));
+        assert_eq!(s.level, DiagnosticStatus::WARN);
+        assert!(s.message.contains("not stored") && s.message.contains("full"), "{}", s.message);
+        assert_ne!(s.value("trend_points_not_stored"), Some("0"));
+        drop(writer);
+        let store = TrendStore::open(&path).unwrap();
+        assert_eq!(store.integrity_check().unwrap(), "ok");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
