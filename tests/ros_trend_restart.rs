@@ -137,11 +137,7 @@ fn a_monitor_killed_mid_write_resumes_its_baseline_stage_and_history() {
         drop(m); // SIGKILL (Child::kill), then reaped
         let (integrity, points, state) = snapshot(&db);
         assert_eq!(integrity, "ok", "kill {kill}: integrity");
-        assert!(
-            points.len() >= want,
-            "kill {kill}: {} points",
-            points.len()
-        );
+        assert!(points.len() >= want, "kill {kill}: {} points", points.len());
         // nothing stored before is lost or changed
         assert_eq!(
             &points[..before],
@@ -187,7 +183,10 @@ fn a_monitor_killed_mid_write_resumes_its_baseline_stage_and_history() {
         assert_eq!(finite(q.rul.high_s), p.rul_high_s, "point {k}");
     }
     assert_eq!(Some(engine.state()), snapshot(&db).2.as_ref());
-    assert!(baseline_resumed >= 4, "only {baseline_resumed} restarts with a baseline");
+    assert!(
+        baseline_resumed >= 4,
+        "only {baseline_resumed} restarts with a baseline"
+    );
     let raised = stage_before_kill
         .iter()
         .filter(|s| **s > AlarmStage::Ok)
@@ -200,11 +199,10 @@ fn a_monitor_killed_mid_write_resumes_its_baseline_stage_and_history() {
     // the running monitor's /diagnostics: the trend keys, the resumed state
     let _m = monitor(&db_arg);
     let lines = watch(DOMAIN, 8.0);
-    let status: Vec<_> = lines
-        .iter()
-        .filter(|l| l.kind == "trend_status")
-        .collect();
-    let last = status.last().expect("a trend_status line from /diagnostics");
+    let status: Vec<_> = lines.iter().filter(|l| l.kind == "trend_status").collect();
+    let last = status
+        .last()
+        .expect("a trend_status line from /diagnostics");
     println!("{}", last.text);
     assert_eq!(last.field("trend_resumed"), Some("true"));
     assert_ne!(last.field("trend_stage"), Some("ok"));

@@ -28,7 +28,10 @@ fn indicators(k: usize, gain: f64) -> Indicators {
 }
 
 fn run(args: &[&str]) -> (String, String) {
-    let out = Command::new(BEARING).args(args).output().expect("bearing runs");
+    let out = Command::new(BEARING)
+        .args(args)
+        .output()
+        .expect("bearing runs");
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout).to_string(),
         String::from_utf8_lossy(&out.stderr).to_string(),
@@ -55,7 +58,13 @@ fn a_store_prints_exports_and_plots_per_channel() {
     }
     drop(store);
     let (csv, png) = (tmp.0.join("t.csv"), tmp.0.join("t.png"));
-    let args = ["trend", "--db", db.to_str().unwrap(), "--csv", csv.to_str().unwrap()];
+    let args = [
+        "trend",
+        "--db",
+        db.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
     let (stdout, _) = run(&[&args[..], &["--plot", png.to_str().unwrap()]].concat());
     let lines: Vec<serde_json::Value> = stdout
         .lines()
@@ -68,11 +77,19 @@ fn a_store_prints_exports_and_plots_per_channel() {
     assert_ne!(last_de["alarm"], "ok", "{last_de}");
     let rows = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(rows.lines().count(), 451, "header + one row per point");
-    assert!(rows.lines().next().unwrap().contains("demodulation_rms_m_s2"));
+    assert!(rows
+        .lines()
+        .next()
+        .unwrap()
+        .contains("demodulation_rms_m_s2"));
     for tag in ["line1_de_accel", "line1_fe_accel"] {
         let p = tmp.0.join(format!("t-{tag}.png"));
         let bytes = std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{}", p.display());
+        assert!(
+            bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"),
+            "{}",
+            p.display()
+        );
     }
     // not a store: an error, not a panic
     let out = Command::new(BEARING)
@@ -87,7 +104,15 @@ fn a_store_prints_exports_and_plots_per_channel() {
 fn a_bag_gives_the_monitors_trend_of_its_windows() {
     let tmp = TempDir::new("trend-cli-bag");
     let bag = tmp.0.join("healthy");
-    run(&["bag", "write", "--sim", "--duration-s", "45", "--out", bag.to_str().unwrap()]);
+    run(&[
+        "bag",
+        "write",
+        "--sim",
+        "--duration-s",
+        "45",
+        "--out",
+        bag.to_str().unwrap(),
+    ]);
     let png = tmp.0.join("bag.png");
     let (stdout, _) = run(&[
         "trend",
@@ -113,12 +138,16 @@ fn a_bag_gives_the_monitors_trend_of_its_windows() {
     // the first hop at or after each whole interval from the first point (hops every
     // 0.5 s, on the bag's 0.04 s batches)
     assert!(
-        t.iter().enumerate().all(|(k, t)| *t >= k as f64 && *t < k as f64 + 0.6),
+        t.iter()
+            .enumerate()
+            .all(|(k, t)| *t >= k as f64 && *t < k as f64 + 0.6),
         "{t:?}"
     );
     // the baseline is learned from the first 30 points; a healthy bearing stays `ok`
     assert!(points[..30].iter().all(|p| p["health_index"].is_null()));
-    assert!(points[30..].iter().all(|p| p["health_index"].as_f64().unwrap().abs() < 4.0));
+    assert!(points[30..]
+        .iter()
+        .all(|p| p["health_index"].as_f64().unwrap().abs() < 4.0));
     assert!(points.iter().all(|p| p["alarm"] == "ok"));
     assert!(points.iter().all(|p| p["rul_s"].as_f64().unwrap() > 0.0));
     assert_eq!(summary["channel"], "de_accel");

@@ -94,12 +94,17 @@ fn a_resumed_engine_continues_as_if_never_stopped() {
         threads: None,
         db: Some(db.clone()),
         csv: Some(csv.clone()),
+        bag: None,
+        vibration_topic: "/vibration".into(),
+        speed_topic: None,
+        params_file: None,
+        params: Vec::new(),
     };
     bearing_monitor::cli::trend::run(&args).unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().count(), 401, "a header and 400 points");
     assert!(
-        text.starts_with("channel,t_s,level,health_index,alarm,"),
+        text.starts_with("channel,t_s,stamp_s,level,health_index,alarm,"),
         "{}",
         &text[..80]
     );
@@ -119,6 +124,11 @@ fn args_missing_db_is_an_error(dir: &std::path::Path) {
         threads: None,
         db: Some(dir.join("absent.db")),
         csv: None,
+        bag: None,
+        vibration_topic: "/vibration".into(),
+        speed_topic: None,
+        params_file: None,
+        params: Vec::new(),
     };
     let e = bearing_monitor::cli::trend::run(&args)
         .unwrap_err()

@@ -69,7 +69,12 @@ pub struct TrendArgs {
     #[arg(long, requires = "bag")]
     pub params_file: Option<PathBuf>,
     /// With --bag: a monitor parameter NAME:=VALUE (repeatable; overrides the file).
-    #[arg(short = 'p', long = "param", value_name = "NAME:=VALUE", requires = "bag")]
+    #[arg(
+        short = 'p',
+        long = "param",
+        value_name = "NAME:=VALUE",
+        requires = "bag"
+    )]
     pub params: Vec<String>,
 }
 

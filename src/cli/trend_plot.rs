@@ -301,7 +301,11 @@ where
 {
     let end_s = points.last().map_or(0.0, |p| p.t_s);
     // a life still running: room for the estimates (the truth is not known)
-    let estimates = points.iter().filter_map(|p| p.rul.rul_s).fold(0.0, f64::max) / 60.0;
+    let estimates = points
+        .iter()
+        .filter_map(|p| p.rul.rul_s)
+        .fold(0.0, f64::max)
+        / 60.0;
     let top = if life_complete {
         2.0 * end_min
     } else {

@@ -27,11 +27,19 @@ fn plot_path(base: &Path, channel: &str, several: bool) -> PathBuf {
     if !several {
         return base.to_path_buf();
     }
-    let stem = base.file_stem().map_or("trend".into(), |s| s.to_string_lossy());
+    let stem = base
+        .file_stem()
+        .map_or("trend".into(), |s| s.to_string_lossy());
     let tag: String = channel
         .trim_start_matches('/')
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     base.with_file_name(format!("{stem}-{tag}.png"))
 }
@@ -50,7 +58,9 @@ pub fn trend_points(stored: &[StoredPoint], smoothing: usize) -> Vec<TrendPoint>
                 if recent.len() > smoothing.max(1) {
                     recent.remove(0);
                 }
-                std::array::from_fn(|i| median(&mut recent.iter().map(|v| v[i]).collect::<Vec<_>>()))
+                std::array::from_fn(|i| {
+                    median(&mut recent.iter().map(|v| v[i]).collect::<Vec<_>>())
+                })
             } else {
                 values
             };
@@ -118,8 +128,18 @@ pub fn show_store(args: &TrendArgs, db: &Path) -> Result<()> {
             let baseline = store.load(channel)?.and_then(|s| s.baseline);
             let points = trend_points(&stored, defaults().smoothing_points);
             let path = plot_path(base, channel, channels.len() > 1);
-            let title = format!("{}  channel {channel}  ({} points)", db.display(), stored.len());
-            plot_channel(&path, &title, baseline.as_ref(), args.failure_peak_g, &points)?;
+            let title = format!(
+                "{}  channel {channel}  ({} points)",
+                db.display(),
+                stored.len()
+            );
+            plot_channel(
+                &path,
+                &title,
+                baseline.as_ref(),
+                args.failure_peak_g,
+                &points,
+            )?;
         }
     }
     if let Some(mut w) = writer {

@@ -257,8 +257,14 @@ mod tests {
         };
         let mut b = feed(Some(resume.clone()));
         let w = window(999, fs, n, 1.0);
-        let ua = a.on_window(1060.0, &w, fs, 30.0, &bearing).unwrap().unwrap();
-        let ub = b.on_window(1060.0, &w, fs, 30.0, &bearing).unwrap().unwrap();
+        let ua = a
+            .on_window(1060.0, &w, fs, 30.0, &bearing)
+            .unwrap()
+            .unwrap();
+        let ub = b
+            .on_window(1060.0, &w, fs, 30.0, &bearing)
+            .unwrap()
+            .unwrap();
         assert_eq!(ua.point, ub.point);
         assert_eq!(ub.state, ua.state);
         assert!(b.resumed && b.clock_restarts == 0);
@@ -279,7 +285,13 @@ mod tests {
             .on_window(0.0, &vec![0.0; 12_000], 12_000.0, 30.0, &bearing)
             .is_err());
         assert!(f.last_error.is_some() && f.is_due(0.5));
-        let ok = f.on_window(0.5, &window(1, 12_000.0, 12_000, 1.0), 12_000.0, 30.0, &bearing);
+        let ok = f.on_window(
+            0.5,
+            &window(1, 12_000.0, 12_000, 1.0),
+            12_000.0,
+            30.0,
+            &bearing,
+        );
         assert!(ok.unwrap().is_some() && f.last_error.is_none());
         assert!(TrendFeed::new(TrendSettings::new(10.0, 196.133), 0.0, None).is_err());
     }

@@ -2,16 +2,15 @@
 //! the bag's time as the monitor's clock. No DDS, no threads (model predictions are
 //! computed in place): the same bag and settings give the same outputs on every run.
 
+use crate::monitor::TrendUpdate;
 use crate::ros::bag::{Bag, BagError, BagWriter, OfferedQos};
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
 use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
-use crate::monitor::TrendUpdate;
 use crate::ros::messages::{
-    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses,
-    VibrationBatch,
+    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
 };
 use crate::ros::monitor_node::core::MonitorCore;
 use crate::ros::monitor_node::expectations::ExpectationCache;
@@ -123,7 +122,8 @@ pub fn replay(
         match &out {
             ReplayOutput::Severity(_) => stats.reports += 1,
             ReplayOutput::Diagnostics(_) => stats.diagnostics += 1,
-            ReplayOutput::Spectrum(_) | ReplayOutput::SpeedEstimate(_) | ReplayOutput::Trend(_) => {}
+            ReplayOutput::Spectrum(_) | ReplayOutput::SpeedEstimate(_) | ReplayOutput::Trend(_) => {
+            }
         }
         sink(t, out).map_err(|e| e.to_string())
     };

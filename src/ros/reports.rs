@@ -1,8 +1,8 @@
 //! Filling the bearing_monitor messages from the core's results (spectra, fault
 //! frequencies), so the node wiring only moves values, never reformats them.
 
-use super::messages::std_msgs::Header;
 use super::messages::builtin_interfaces::Time;
+use super::messages::std_msgs::Header;
 use super::messages::{ConditionTrend, DiagnosticSpectrum, FaultSeverity};
 use crate::bearing::FaultFrequencies;
 use crate::dsp::Spectrum;

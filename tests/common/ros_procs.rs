@@ -34,7 +34,10 @@ pub fn spawn(exe: &str, domain: u16, args: &[&str]) -> Node {
         .env("ROS_DOMAIN_ID", domain.to_string())
         .env("ROS_DISTRO", "jazzy")
         // the monitor's default trend store ($ROS_HOME/...) in the target's temp dir
-        .env("ROS_HOME", concat!(env!("CARGO_TARGET_TMPDIR"), "/ros_home"))
+        .env(
+            "ROS_HOME",
+            concat!(env!("CARGO_TARGET_TMPDIR"), "/ros_home"),
+        )
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(Stdio::null())
         .stderr(Stdio::null())

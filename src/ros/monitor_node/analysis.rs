@@ -381,10 +381,11 @@ impl Channel {
             Vec::new()
         };
         // the trend point before the latency is taken: its cost is the hop's
-        let trend = self
-            .trend
-            .as_mut()
-            .and_then(|f| f.on_window(end_s, &block, fs, shaft_hz, bearing).ok().flatten());
+        let trend = self.trend.as_mut().and_then(|f| {
+            f.on_window(end_s, &block, fs, shaft_hz, bearing)
+                .ok()
+                .flatten()
+        });
         if let Some(arrived) = arrived {
             self.latencies_ms
                 .push(arrived.elapsed().as_secs_f64() * 1e3);

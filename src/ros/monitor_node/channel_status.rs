@@ -4,8 +4,8 @@
 
 use super::analysis::{Channel, PROBLEM_HOLD_S};
 use crate::monitor::{InputQuality, ProblemLevel, TrendFeed};
-use crate::trend::AlarmStage;
 use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
+use crate::trend::AlarmStage;
 
 impl Channel {
     /// p50 / p99 / max hop latency [ms].

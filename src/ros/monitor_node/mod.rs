@@ -43,8 +43,7 @@ use crate::ros::messages::rosgraph_msgs::Clock;
 use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
-    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses,
-    VibrationBatch,
+    ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
 };
 use crate::ros::node::{apply_to_shared, NodeSetup};
 use crate::ros::qos;
@@ -290,7 +289,11 @@ pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<A
     tasks.push(w.rt.spawn(async move {
         loop {
             let mut array = pool.diagnostics(&name, &namespace, clock.stamp(), clock.now_s());
-            array.status = array.status.into_iter().map(|s| store.annotate(s)).collect();
+            array.status = array
+                .status
+                .into_iter()
+                .map(|s| store.annotate(s))
+                .collect();
             if let Err(e) = publisher.publish(array) {
                 eprintln!("warning: DiagnosticArray not sent: {e:?}");
             }

@@ -231,7 +231,10 @@ impl TrendPersistence {
             TrendPersistence::Failed { path, error } => {
                 let mut s = s.with_value("trend_db", path.display());
                 s.level = s.level.max(DiagnosticStatus::WARN);
-                s.message = format!("trend store not open, trends not kept: {error} | {}", s.message);
+                s.message = format!(
+                    "trend store not open, trends not kept: {error} | {}",
+                    s.message
+                );
                 s
             }
         }
@@ -250,7 +253,9 @@ mod tests {
             .map(|i| ((i * 7919 + k * 104_729) % 1000) as f64 / 500.0 - 1.0)
             .collect();
         let end = 100.0 + 10.0 * k as f64;
-        feed.on_window(end, &w, 12_000.0, 30.0, bearing).unwrap().unwrap()
+        feed.on_window(end, &w, 12_000.0, 30.0, bearing)
+            .unwrap()
+            .unwrap()
     }
 
     fn wait_for(writer: &TrendWriter, done: impl Fn(&StoreHealth) -> bool) -> StoreHealth {
@@ -274,11 +279,19 @@ mod tests {
         let path = dir.join("sub/trends.sqlite");
         let mut feed = TrendFeed::new(TrendSettings::new(10.0, 196.133), 10.0, None).unwrap();
         let (writer, resume) = TrendWriter::open(&path, "/line1").unwrap();
-        assert!(resume.is_empty() && path.exists(), "the folder and file are created");
+        assert!(
+            resume.is_empty() && path.exists(),
+            "the folder and file are created"
+        );
         writer.submit(store_key("/line1", "de"), update(&mut feed, 0));
         let h = wait_for(&writer, |h| h.written == 1);
         assert!(h.written == 1 && h.error.is_none(), "{h:?}");
-        let ok = writer.annotate(DiagnosticStatus::new(DiagnosticStatus::OK, "m", "fine", "de"));
+        let ok = writer.annotate(DiagnosticStatus::new(
+            DiagnosticStatus::OK,
+            "m",
+            "fine",
+            "de",
+        ));
         assert_eq!(ok.level, DiagnosticStatus::OK);
         assert_eq!(ok.value("trend_points_stored"), Some("1"));
         drop(writer);
@@ -294,9 +307,18 @@ mod tests {
         }
         let h = wait_for(&writer, |h| h.failed > 0);
         assert!(h.failed > 0, "{h:?}");
-        let s = writer.annotate(DiagnosticStatus::new(DiagnosticStatus::OK, "m", "fine", "de"));
+        let s = writer.annotate(DiagnosticStatus::new(
+            DiagnosticStatus::OK,
+            "m",
+            "fine",
+            "de",
+        ));
         assert_eq!(s.level, DiagnosticStatus::WARN);
-        assert!(s.message.contains("not stored") && s.message.contains("full"), "{}", s.message);
+        assert!(
+            s.message.contains("not stored") && s.message.contains("full"),
+            "{}",
+            s.message
+        );
         assert_ne!(s.value("trend_points_not_stored"), Some("0"));
         drop(writer);
         let store = TrendStore::open(&path).unwrap();
