@@ -112,6 +112,49 @@ pub fn fault_severity_json(m: &FaultSeverity) -> String {
     serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
+impl ConditionTrend {
+    /// The message of the trend point `u` of channel `frame_id` (stamp: the window's
+    /// end) for `bearing_id`; unknown values NaN.
+    pub fn from_update(u: &TrendUpdate, frame_id: &str, bearing_id: &str) -> Self {
+        let p = &u.point;
+        let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        let baseline = u.state.baseline.as_ref();
+        Self {
+            header: Header::new(Time::from_nanos((u.end_s * 1e9) as i64), frame_id),
+            bearing_id: bearing_id.to_string(),
+            shaft_rpm: u.rpm,
+            indicator_names: INDICATOR_NAMES.iter().map(|n| n.to_string()).collect(),
+            indicator_values: p.indicators.values().to_vec(),
+            peak_m_s2: p.indicators.peak_m_s2,
+            baseline_level: (0..INDICATOR_COUNT)
+                .map(|i| baseline.map_or(f64::NAN, |b| b.level(i)))
+                .collect(),
+            baseline_log_scatter: (0..INDICATOR_COUNT)
+                .map(|i| baseline.map_or(f64::NAN, |b| b.log_scatter[i]))
+                .collect(),
+            baseline_frozen: u.state.baseline_frozen,
+            health_index: nan(p.health_index),
+            alarm_stage: match p.alarm {
+                AlarmStage::Ok => Self::OK,
+                AlarmStage::Alert => Self::ALERT,
+                AlarmStage::Danger => Self::DANGER,
+            },
+            rul_s: nan(p.rul.rul_s),
+            rul_low_s: nan(p.rul.low_s),
+            rul_high_s: nan(p.rul.high_s),
+            failure_peak_m_s2: u.failure_peak_m_s2,
+        }
+    }
+}
+
+/// One ConditionTrend as one line of JSON, wrapped as `{"condition_trend": {...}}` (the
+/// serde form of the generated struct; NaN is `null`): the live monitor's `--json` and
+/// `bearing replay --json`.
+pub fn condition_trend_json(m: &ConditionTrend) -> String {
+    let inner = serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"));
+    format!("{{\"condition_trend\":{inner}}}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -218,47 +261,4 @@ mod tests {
         let fault_at = line.find("\"fault\"").unwrap();
         assert!(header_at < fault_at);
     }
-}
-
-impl ConditionTrend {
-    /// The message of the trend point `u` of channel `frame_id` (stamp: the window's
-    /// end) for `bearing_id`; unknown values NaN.
-    pub fn from_update(u: &TrendUpdate, frame_id: &str, bearing_id: &str) -> Self {
-        let p = &u.point;
-        let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        let baseline = u.state.baseline.as_ref();
-        Self {
-            header: Header::new(Time::from_nanos((u.end_s * 1e9) as i64), frame_id),
-            bearing_id: bearing_id.to_string(),
-            shaft_rpm: u.rpm,
-            indicator_names: INDICATOR_NAMES.iter().map(|n| n.to_string()).collect(),
-            indicator_values: p.indicators.values().to_vec(),
-            peak_m_s2: p.indicators.peak_m_s2,
-            baseline_level: (0..INDICATOR_COUNT)
-                .map(|i| baseline.map_or(f64::NAN, |b| b.level(i)))
-                .collect(),
-            baseline_log_scatter: (0..INDICATOR_COUNT)
-                .map(|i| baseline.map_or(f64::NAN, |b| b.log_scatter[i]))
-                .collect(),
-            baseline_frozen: u.state.baseline_frozen,
-            health_index: nan(p.health_index),
-            alarm_stage: match p.alarm {
-                AlarmStage::Ok => Self::OK,
-                AlarmStage::Alert => Self::ALERT,
-                AlarmStage::Danger => Self::DANGER,
-            },
-            rul_s: nan(p.rul.rul_s),
-            rul_low_s: nan(p.rul.low_s),
-            rul_high_s: nan(p.rul.high_s),
-            failure_peak_m_s2: u.failure_peak_m_s2,
-        }
-    }
-}
-
-/// One ConditionTrend as one line of JSON, wrapped as `{"condition_trend": {...}}` (the
-/// serde form of the generated struct; NaN is `null`): the live monitor's `--json` and
-/// `bearing replay --json`.
-pub fn condition_trend_json(m: &ConditionTrend) -> String {
-    let inner = serde_json::to_string(m).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"));
-    format!("{{\"condition_trend\":{inner}}}")
 }
