@@ -249,6 +249,21 @@ pub fn point_line(p: &TrendPoint) -> PointLine {
     }
 }
 
+/// The summary in words: `<what> T s; first alert A s, first danger D s; RUL at the last
+/// <point> R s [low .. high]` (`-` where not known).
+pub fn summary_text(s: &Summary, what: &str, point: &str) -> String {
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.0}"));
+    format!(
+        "{what} {} s; first alert {} s, first danger {} s; RUL at the last {point} {} s [{} .. {}]",
+        f(s.end_s),
+        f(s.first_alert_s),
+        f(s.first_danger_s),
+        f(s.rul_s),
+        f(s.rul_low_s),
+        f(s.rul_high_s)
+    )
+}
+
 /// The summary line.
 pub fn summary_line(points: &[TrendPoint]) -> SummaryLine {
     let first = |stage| points.iter().find(|p| p.alarm >= stage).map(|p| p.t_s);
@@ -333,18 +348,11 @@ pub fn run(args: &TrendArgs) -> Result<()> {
         }
         writeln!(out, "{}", serde_json::to_string(&summary)?)?;
     } else {
-        let s = &summary.summary;
-        let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.0}"));
+        let what = format!("{} snapshots, end", summary.summary.snapshots);
         println!(
-            "{}: {} snapshots, end {} s; first alert {} s, first danger {} s; RUL at the last snapshot {} s [{} .. {}]",
+            "{}: {}",
             dir.display(),
-            s.snapshots,
-            f(s.end_s),
-            f(s.first_alert_s),
-            f(s.first_danger_s),
-            f(s.rul_s),
-            f(s.rul_low_s),
-            f(s.rul_high_s)
+            summary_text(&summary.summary, &what, "snapshot")
         );
     }
     Ok(())

@@ -3,7 +3,7 @@
 //! accelerometer topic: the monitor run offline on the bag, [`crate::ros::replay`], its
 //! trend points printed and plotted as for a FEMTO folder).
 
-use super::trend::{point_line, summary_line, PointLine, SummaryLine, TrendArgs};
+use super::trend::{point_line, summary_line, summary_text, PointLine, SummaryLine, TrendArgs};
 use super::trend_plot::{plot, PlotContext};
 use crate::io::trend_store::{StoredPoint, TrendStore};
 use crate::ros::bag::Bag;
@@ -213,20 +213,12 @@ pub fn run_bag(args: &TrendArgs, bag_path: &Path) -> Result<()> {
             let line = ChannelSummary { channel, summary };
             writeln!(out, "{}", serde_json::to_string(&line)?)?;
         } else {
-            let s = &summary.summary;
-            let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.0}"));
-            writeln!(
-                out,
-                "{channel}: {} points every {} s, last at {} s; first alert {} s, first danger {} s; RUL at the last point {} s [{} .. {}]",
-                s.snapshots,
-                settings.trend_interval_s,
-                f(s.end_s),
-                f(s.first_alert_s),
-                f(s.first_danger_s),
-                f(s.rul_s),
-                f(s.rul_low_s),
-                f(s.rul_high_s)
-            )?;
+            let what = format!(
+                "{} points every {} s, last at",
+                summary.summary.snapshots, settings.trend_interval_s
+            );
+            let text = summary_text(&summary.summary, &what, "point");
+            writeln!(out, "{channel}: {text}")?;
         }
         if let Some(base) = &args.plot {
             let path = plot_path(base, channel, channels.len() > 1);

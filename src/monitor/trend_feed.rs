@@ -154,22 +154,10 @@ impl TrendFeed {
         if !self.is_due(end_s) {
             return Ok(None);
         }
-        let r = self.point(end_s, samples, fs_hz, shaft_hz, bearing);
-        self.last_error = r.as_ref().err().map(ToString::to_string);
-        r.map(Some)
-    }
-
-    fn point(
-        &mut self,
-        end_s: f64,
-        samples: &[f64],
-        fs_hz: f64,
-        shaft_hz: f64,
-        bearing: &Bearing,
-    ) -> Result<TrendUpdate, TrendError> {
         let rpm = shaft_hz * 60.0;
-        let bands = IndicatorBands::new(bearing, rpm, fs_hz, samples.len())?;
-        let ind = indicators(samples, &bands)?;
+        let ind = IndicatorBands::new(bearing, rpm, fs_hz, samples.len())
+            .and_then(|bands| indicators(samples, &bands))
+            .map_err(|e| self.failed(e.into()))?;
         let last_t = self.engine.state().last_t_s;
         let origin = match (self.origin_s, last_t) {
             (Some(o), Some(last)) if end_s - o <= last => {
@@ -182,7 +170,8 @@ impl TrendFeed {
             (None, None) => end_s,
         };
         let t_s = end_s - origin;
-        let point = self.engine.push(t_s, &ind)?;
+        let point = self.engine.push(t_s, &ind).map_err(|e| self.failed(e))?;
+        self.last_error = None;
         self.origin_s = Some(origin);
         // the next point one interval on; after a gap longer than that, one interval
         // after this one
@@ -194,14 +183,20 @@ impl TrendFeed {
         });
         self.points += 1;
         self.last = Some(point.clone());
-        Ok(TrendUpdate {
+        Ok(Some(TrendUpdate {
             end_s,
             origin_s: origin,
             rpm,
             failure_peak_m_s2: self.engine.settings().failure_peak_m_s2,
             point,
             state: self.engine.state().clone(),
-        })
+        }))
+    }
+
+    /// Keeps `e` as the newest failure.
+    fn failed(&mut self, e: TrendError) -> TrendError {
+        self.last_error = Some(e.to_string());
+        e
     }
 }
 

@@ -124,6 +124,15 @@ def trend_differences(msg, js):
     return diff
 
 
+def match_json(check, what, received, by_stamp, differences):
+    """Every received message has a JSON line with its stamp, and equals it field by field."""
+    unmatched = [key_of(m.header.stamp) for m in received if key_of(m.header.stamp) not in by_stamp]
+    check(f"every received {what} has a JSON line with its stamp", received and not unmatched, unmatched[:3])
+    diffs = [(key_of(m.header.stamp), d) for m in received if key_of(m.header.stamp) in by_stamp
+             for d in [differences(m, by_stamp[key_of(m.header.stamp)])] if d]
+    check(f"received {what} messages equal the JSON lines field by field", received and not diffs, diffs[:2])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ns", default="/json")
@@ -163,11 +172,7 @@ def main():
 
     sev = got["sev"]
     check("at least 10 reports received", len(sev) >= 10, len(sev))
-    unmatched = [key_of(m.header.stamp) for m in sev if key_of(m.header.stamp) not in by_stamp]
-    check("every received report has a JSON line with its stamp", sev and not unmatched, unmatched[:3])
-    diffs = [(key_of(m.header.stamp), d) for m in sev if key_of(m.header.stamp) in by_stamp
-             for d in [severity_differences(m, by_stamp[key_of(m.header.stamp)])] if d]
-    check("received reports equal the JSON lines field by field", sev and not diffs, diffs[:2])
+    match_json(check, "report", sev, by_stamp, severity_differences)
     faults = sorted({m.fault for m in sev})
     check("the fields compared carry information (rpm, bpfi, velocity > 0)",
           sev and all(m.shaft_rpm > 0 and m.bpfi_hz > 0 and m.velocity_rms_mm_s > 0 for m in sev),
@@ -239,11 +244,7 @@ def main():
 
     trends = got["trend"]
     check("at least 3 ConditionTrend received", len(trends) >= 3, len(trends))
-    missing = [key_of(m.header.stamp) for m in trends if key_of(m.header.stamp) not in js_trend]
-    check("every received ConditionTrend has a JSON line with its stamp", trends and not missing, missing[:3])
-    tdiffs = [(key_of(m.header.stamp), d) for m in trends if key_of(m.header.stamp) in js_trend
-              for d in [trend_differences(m, js_trend[key_of(m.header.stamp)])] if d]
-    check("received ConditionTrend equal the JSON lines field by field", trends and not tdiffs, tdiffs[:2])
+    match_json(check, "ConditionTrend", trends, js_trend, trend_differences)
     check("ConditionTrend carries the 7 indicators (> 0) and the 20 g threshold",
           trends and all(len(m.indicator_values) == 7 and min(m.indicator_values) > 0
                          and abs(m.failure_peak_m_s2 - 196.133) < 1e-9 for m in trends))
