@@ -302,11 +302,16 @@ mod tests {
         store.limit_pages(pages).unwrap();
         let (writer, resume) = TrendWriter::start(store, &path, "/line1").unwrap();
         assert_eq!(resume.len(), 1, "the committed channel resumes");
+        // one point at a time until a commit fails (then nothing else is queued)
+        let mut h = writer.health();
         for k in 1..200 {
             writer.submit(store_key("/line1", "de"), update(&mut feed, k));
+            h = wait_for(&writer, |h| h.written + h.failed == k as u64);
+            if h.failed > 0 {
+                break;
+            }
         }
-        let h = wait_for(&writer, |h| h.failed > 0);
-        assert!(h.failed > 0, "{h:?}");
+        assert!(h.failed > 0 && h.written >= 1, "{h:?}");
         let s = writer.annotate(DiagnosticStatus::new(
             DiagnosticStatus::OK,
             "m",
