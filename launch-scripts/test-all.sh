@@ -21,7 +21,7 @@
 #   rust tests      every Rust test without DDS: launch-scripts/test-fast.sh (the fast loop)
 #   launch files
 #   then side by side, each DDS check in a loopback-only network namespace of its own:
-#     ros_* tests   tests/ros_*.rs (the nodes over DDS; domains 41, 60-67, 81-88)
+#     ros_* tests   tests/ros_*.rs (the nodes over DDS; domains 41, 60-67, 71, 81-88)
 #     demo, readme  demo.sh (domain 42), then the README's by-hand commands (test-readme.sh,
 #                   a named namespace, domain 0)
 #     rclpy, bags   test-ros.sh (domains 17-21), then test-bags.sh (rosbags, no DDS)

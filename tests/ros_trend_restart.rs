@@ -25,7 +25,7 @@ use bearing_monitor::trend::{AlarmStage, EngineState, TrendEngine};
 use common::ros_procs::{require_netns, spawn, watch, Node, MONITOR, SIM};
 use common::TempDir;
 
-const DOMAIN: u16 = 61;
+const DOMAIN: u16 = 71;
 const CHANNEL: &str = "/test/de_accel";
 const INTERVAL_S: f64 = 0.25;
 /// Kills while the sim is healthy, then with the defect.
