@@ -343,6 +343,11 @@ fn monitor_json_stdout_holds_only_json_lines() {
         ])
         .env("ROS_DOMAIN_ID", "67")
         .env("ROS_DISTRO", "jazzy")
+        // the default trend store ($ROS_HOME/...) in the target's temp dir
+        .env(
+            "ROS_HOME",
+            concat!(env!("CARGO_TARGET_TMPDIR"), "/ros_home"),
+        )
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(stdout)
         .stderr(std::process::Stdio::null())
