@@ -21,7 +21,8 @@
 #   rust tests      every Rust test without DDS: launch-scripts/test-fast.sh (the fast loop)
 #   launch files
 #   then side by side, each DDS check in a loopback-only network namespace of its own:
-#     ros_* tests   tests/ros_*.rs (the nodes over DDS; domains 41, 60-67, 81-88)
+#     ros_* tests   the `dds` test binary: tests/ros_*.rs (the nodes over DDS; domains 41,
+#                   60-67, 81-89)
 #     demo, readme  demo.sh (domain 42), then the README's by-hand commands (test-readme.sh,
 #                   a named namespace, domain 0)
 #     rclpy, bags   test-ros.sh (domains 17-21), then test-bags.sh (rosbags, no DDS)
@@ -126,20 +127,19 @@ else
     echo "!!          set BEARING_DATA_DIR to the folder of ../shared/data). They show as 'ignored'."
 fi
 
-# tests/ros_*.rs open DDS participants: they run later, beside the other DDS checks, from
-# their executables (so that no cargo waits there for the build lock that clippy holds).
-dds_tests=()
-for f in tests/ros_*.rs; do dds_tests+=(--test "$(basename "$f" .rs)"); done
+# tests/ros_*.rs open DDS participants: the `dds` test binary (tests/suites/dds.rs) runs
+# later, beside the other DDS checks, from its executable (so that no cargo waits there
+# for the build lock that clippy holds). The other tests/*.rs are the `integration` one.
 build() {
-    cargo test --lib --bins --tests --no-run --quiet
-    cargo test "${dds_tests[@]}" --no-run --quiet --message-format=json | python3 -c '
+    cargo test --lib --tests --no-run --quiet
+    cargo test --test dds --no-run --quiet --message-format=json | python3 -c '
 import json, sys
 for line in sys.stdin:
     m = json.loads(line)
     if m.get("reason") == "compiler-artifact" and m["target"]["kind"] == ["test"] and m.get("executable"):
         print(m["executable"])' > "$STAGE_DIR/dds-tests.list"
 }
-echo "== build: cargo test --lib --bins --tests --no-run (the dev profile; every later stage runs these binaries)"
+echo "== build: cargo test --lib --tests --no-run (the dev profile; every later stage runs these binaries)"
 stage "build (cargo test --no-run)" build
 [[ ${#failed_stages[@]} -eq 0 ]] || exit 1 # nothing later can run without it
 export BEARING_SKIP_BUILD=1
@@ -152,7 +152,7 @@ stage "rust tests (no DDS)" bash -c "set -o pipefail; launch-scripts/netns-run.s
 echo "== launch files parse and name what exists"
 stage "launch files" python3 tests/python/check_launch_files.py
 
-dds_rust_tests() { # what `cargo test --test ros_...` runs: each executable from the package root
+dds_rust_tests() { # what `cargo test --test dds` runs: its executable from the package root
     local exe failed=0
     while read -r exe; do
         echo "     Running $exe"

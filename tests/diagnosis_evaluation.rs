@@ -3,7 +3,7 @@
 //! loses records, or names a wrong family, fails here. The floors are the measured
 //! figures (see docs/diagnosis-evaluation.md for their history), not targets.
 //! Needs the recordings: run with
-//! `BEARING_DATA_DIR=/work/shared/data cargo test --test diagnosis_evaluation -- --include-ignored`.
+//! `BEARING_DATA_DIR=/work/shared/data cargo test --test integration diagnosis_evaluation:: -- --include-ignored`.
 
 mod common;
 
@@ -27,8 +27,8 @@ fn at_least(what: &str, got: usize, floor: usize) {
 #[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
 fn the_dev_set_scoreboard_holds_its_floors() {
     let manifest = common::data_dir().join("MANIFEST.tsv");
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let board = evaluate(&manifest, None, threads, 1.0).unwrap_or_else(|e| panic!("{e:#}"));
+    // evaluate(&manifest, None, cores, 1.0), shared with monitor_verdict (computed once)
+    let board = crate::support::boards::diagnosis_at_file_speed(&manifest);
     for r in &board.results {
         assert!(
             r.error.is_none(),

@@ -1,6 +1,6 @@
 //! Every real recording in the data folder reads with the lengths, speeds and rates of
 //! MANIFEST.tsv. Needs the recordings: run with
-//! `BEARING_DATA_DIR=/work/shared/data cargo test --test io_recordings -- --include-ignored`.
+//! `BEARING_DATA_DIR=/work/shared/data cargo test --test integration io_recordings:: -- --include-ignored`.
 
 mod common;
 

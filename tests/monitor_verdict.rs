@@ -10,7 +10,7 @@
 mod common;
 
 use bearing_monitor::bearing::Catalog;
-use bearing_monitor::cli::evaluate_monitor::{evaluate_monitor, play, report_time_s, Spoil};
+use bearing_monitor::cli::evaluate_monitor::{evaluate_monitor_after, play, report_time_s, Spoil};
 use bearing_monitor::cli::replay::settings_of;
 use bearing_monitor::diagnosis::{analyze, AnalysisConfig, Fault, Unit};
 use bearing_monitor::evaluation::monitor_board::{MonitorBoard, MonitorFigures};
@@ -35,7 +35,10 @@ fn part(board: &MonitorBoard, p: Part) -> &MonitorFigures {
 fn the_monitor_scoreboard_holds_its_floors() {
     let manifest = common::data_dir().join("MANIFEST.tsv");
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let board = evaluate_monitor(&manifest, None, threads, &[]).unwrap_or_else(|e| panic!("{e:#}"));
+    // evaluate_monitor(&manifest, None, threads, &[]), its first half (the diagnosis
+    // scoreboard) shared with diagnosis_evaluation (computed once)
+    let diagnosed = crate::support::boards::diagnosis_at_file_speed(&manifest);
+    let board = evaluate_monitor_after(diagnosed, &manifest, threads, &[]);
     for r in &board.results {
         assert!(
             r.error.is_none(),

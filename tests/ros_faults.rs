@@ -3,7 +3,7 @@
 //! real time, and a reliable subscriber that never reads. Each test in its own
 //! ROS_DOMAIN_ID; must run inside launch-scripts/netns-run.sh (test-all.sh does).
 //!
-//!     launch-scripts/netns-run.sh cargo test --test ros_faults -- --test-threads=2
+//!     launch-scripts/netns-run.sh cargo test --test dds ros_faults:: -- --test-threads=2
 
 mod common;
 

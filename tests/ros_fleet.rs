@@ -4,7 +4,7 @@
 //! `bearing_monitor: /plant/mK/chNN` with the machine's fault. Must run inside
 //! launch-scripts/netns-run.sh.
 //!
-//!     launch-scripts/netns-run.sh cargo test --test ros_fleet
+//!     launch-scripts/netns-run.sh cargo test --test dds ros_fleet::
 
 mod common;
 

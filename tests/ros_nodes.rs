@@ -2,7 +2,7 @@
 //! its own ROS_DOMAIN_ID. Must run inside launch-scripts/netns-run.sh (the nodes refuse
 //! to open a DDS participant on the real network); test-all.sh does that.
 //!
-//!     launch-scripts/netns-run.sh cargo test --test ros_nodes -- --test-threads=2
+//!     launch-scripts/netns-run.sh cargo test --test dds ros_nodes:: -- --test-threads=2
 
 mod common;
 

@@ -4,7 +4,7 @@
 //!   the issue specifies, and that the stages and the RUL come out. No recordings needed.
 //! - The prognosis scoreboard over the shared bearings (../shared/data/femto): the
 //!   measured figures held as floors (docs/trends.md). Needs the recordings: run with
-//!   `BEARING_DATA_DIR=/work/shared/data cargo test --test trend_femto -- --include-ignored`.
+//!   `BEARING_DATA_DIR=/work/shared/data cargo test --test integration trend_femto:: -- --include-ignored`.
 
 mod common;
 

@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use crate::diagnosis::Fault;
 use crate::evaluation::monitor_board::{MonitorBoard, MonitorCaseResult};
 use crate::evaluation::scoreboard::{TRUTH_ROWS, VERDICT_COLUMNS};
-use crate::evaluation::{Case, CaseKind};
+use crate::evaluation::{Case, CaseKind, Scoreboard};
 use crate::io::read_recording;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
@@ -167,11 +167,26 @@ pub fn evaluate_monitor(
     params: &[String],
 ) -> Result<MonitorBoard> {
     let diagnosed = evaluate(manifest, only, threads, 1.0)?;
+    Ok(evaluate_monitor_after(
+        &diagnosed, manifest, threads, params,
+    ))
+}
+
+/// [`evaluate_monitor`]'s second half: every case of `diagnosed` (the diagnosis
+/// scoreboard of `manifest` at the file's speed, `evaluate(manifest, only, threads, 1.0)`)
+/// played twice through the monitor, beside its verdict. For a caller that has that
+/// scoreboard already (the tests share one).
+pub fn evaluate_monitor_after(
+    diagnosed: &Scoreboard,
+    manifest: &Path,
+    threads: usize,
+    params: &[String],
+) -> MonitorBoard {
     let folder = manifest.parent().unwrap_or(Path::new("."));
     let results = map_on_threads(&diagnosed.results, threads, |r| {
         play_case(folder, &r.case, r.verdict, params)
     });
-    Ok(MonitorBoard::new(results))
+    MonitorBoard::new(results)
 }
 
 /// The board as text: a line per record, the confusion matrix over hops, the figures.

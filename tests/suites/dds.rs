@@ -1,0 +1,11 @@
+//! The integration tests that open DDS participants (tests/ros_*.rs), in one test binary:
+//! test-all.sh runs it inside a loopback-only network namespace (launch-scripts/
+//! netns-run.sh), beside the other DDS checks. Each file keeps its own ROS_DOMAIN_IDs.
+//! How to add a test file: tests/README.md.
+
+#[path = "../ros_faults.rs"]
+mod ros_faults;
+#[path = "../ros_fleet.rs"]
+mod ros_fleet;
+#[path = "../ros_nodes.rs"]
+mod ros_nodes;
