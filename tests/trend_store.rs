@@ -145,6 +145,15 @@ fn child_writer() {
     }
 }
 
+/// `child_writer`'s name as the test harness knows it: its module path without the
+/// crate's name (`trend_store::child_writer` in the suite binary, tests/README.md).
+fn child_writer_name() -> String {
+    match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::child_writer"),
+        None => "child_writer".to_string(),
+    }
+}
+
 #[test]
 fn sigkill_mid_write_loses_no_committed_point_and_never_corrupts() {
     let tmp = TempDir::new("trend-kill");
@@ -154,7 +163,7 @@ fn sigkill_mid_write_loses_no_committed_point_and_never_corrupts() {
     for round in 0..25u64 {
         let mut child = Command::new(&exe)
             .args([
-                "child_writer",
+                child_writer_name().as_str(),
                 "--exact",
                 "--nocapture",
                 "--test-threads",
