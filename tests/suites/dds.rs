@@ -3,6 +3,10 @@
 //! netns-run.sh), beside the other DDS checks. Each file keeps its own ROS_DOMAIN_IDs.
 //! How to add a test file: tests/README.md.
 
+// Each file declares `mod common;` (some `mod par;` too) as it did when it was a test
+// binary of its own: those helpers are compiled once per file here, on purpose.
+#![allow(clippy::duplicate_mod)]
+
 #[path = "../ros_faults.rs"]
 mod ros_faults;
 #[path = "../ros_fleet.rs"]

@@ -6,6 +6,10 @@
 //!
 //! Run one file's tests: `cargo test --test integration NAME::` (e.g. `io_mat5::`).
 
+// Each file declares `mod common;` (some `mod par;` too) as it did when it was a test
+// binary of its own: those helpers are compiled once per file here, on purpose.
+#![allow(clippy::duplicate_mod)]
+
 #[path = "../bags.rs"]
 mod bags;
 #[path = "../cli_first_hour.rs"]
