@@ -11,7 +11,7 @@
 //! it is raised). Last, /diagnostics of the running monitor carries the trend keys.
 //! Must run inside launch-scripts/netns-run.sh:
 //!
-//!     launch-scripts/netns-run.sh cargo test --test ros_trend_restart -- --nocapture
+//!     launch-scripts/netns-run.sh cargo test --test dds ros_trend_restart:: -- --nocapture
 //!
 //! (BEARING_TEST_TREND_DB_OUT=FILE keeps the store.)
 
