@@ -9,7 +9,9 @@
 #     built, queueing included), per channel, summarised over the channels; hops expected
 #     / reported; the monitor's CPU and peak RSS.
 # Usage: launch-scripts/bench-monitor.sh [CHANNELS=32] [SECONDS=20] [CHANNELS_INPROC=80]
-# Env: BENCH_SKIP_INPROC=1 skips part 1; LOADGEN_ARGS (e.g. --burst) go to bearing_loadgen.
+# Env: BENCH_SKIP_INPROC=1 skips part 1; LOADGEN_ARGS (e.g. --burst) go to bearing_loadgen;
+#      BENCH_PROFILE=debug runs part 2 on the dev profile's binaries (target/debug, optimised,
+#      what the README's commands use) instead of building the release ones.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 channels="${1:-32}" seconds="${2:-20}" inproc="${3:-80}"
@@ -18,17 +20,22 @@ if [[ "${BEARING_IN_NETNS:-}" != "1" ]]; then
         echo "== in-process: $inproc channels, 1 and 2 analysis threads, 10 s of signal"
         BENCH_CHANNELS="$inproc" BENCH_SECONDS=10 BENCH_THREADS=1,2 cargo bench --bench monitor_hops
     fi
-    cargo build --release --quiet --bin bearing_monitor --bin bearing_loadgen --bin bearing_watch
+    if [[ "${BENCH_PROFILE:-release}" == "release" ]]; then
+        cargo build --release --quiet --bin bearing_monitor --bin bearing_loadgen --bin bearing_watch
+    else
+        cargo build --quiet --bin bearing_monitor --bin bearing_loadgen --bin bearing_watch
+    fi
     exec launch-scripts/netns-run.sh "$0" "$@"
 fi
 
-bin=target/release
+profile="${BENCH_PROFILE:-release}"
+bin=target/$profile
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-78}" ROS_DISTRO=jazzy
 log=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
-echo "== over DDS: bearing_loadgen $channels ch x 25.6 kHz -> bearing_monitor (release, $(nproc) cores), $seconds s; logs in $log"
+echo "== over DDS: bearing_loadgen $channels ch x 25.6 kHz -> bearing_monitor ($profile, $(nproc) cores), $seconds s; logs in $log"
 "$bin/bearing_monitor" --ros-args --params-file params/monitor.yaml -r __ns:=/bench -p publish_spectrum:=true \
     >"$log/monitor.log" 2>&1 &
 monitor=$!
