@@ -134,12 +134,16 @@ impl AnalysisPool {
         } = workers;
         let n = threads.clamp(1, start.max_channels.max(1));
         let mut shards = Vec::with_capacity(n);
+        // one long-block worker for every shard, of low priority (hops first): one 10 s
+        // analysis at a time leaves the other core to the hops and holds one analysis's
+        // memory, not one per shard (measured, bench-monitor.sh 32 ch, release: a worker
+        // per shard gave hop p99 36 ms and a peak RSS of 787 MB)
+        let long = LongDiagnoser::background();
         for k in 0..n {
             let share = start.max_channels / n + usize::from(k < start.max_channels % n);
-            // each shard has its own long-block worker, of low priority (hops first)
             let core = Arc::new(Mutex::new(
                 MonitorCore::new(shard_settings(start, share), cache.clone())?
-                    .with_long_diagnoser(LongDiagnoser::background())
+                    .with_long_diagnoser(long.clone())
                     .with_trend_resume(resume.clone()),
             ));
             let (queue, rx) = mpsc::channel(queue_depth.max(1));
