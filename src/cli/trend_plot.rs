@@ -30,6 +30,29 @@ const COLOURS: [RGBColor; 7] = [
     RGBColor(255, 127, 14),
 ];
 
+/// The series key of a chart, at `position` on a light box.
+fn draw_key<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// The key's sample of a line series drawn with `style`.
+fn line_key(style: impl Into<ShapeStyle>) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    let style = style.into();
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style)
+}
+
 /// What the plot shows of the settings.
 pub struct PlotContext<'a> {
     pub title: &'a str,
@@ -157,7 +180,7 @@ where
                 c.stroke_width(2),
             ))?
             .label(INDICATOR_NAMES[i])
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(line_key(c.stroke_width(2)));
     }
     chart
         .draw_series(LineSeries::new(
@@ -165,13 +188,8 @@ where
             BLACK.stroke_width(2),
         ))?
         .label(format!("failure: peak {} g", ctx.failure_peak_g))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+        .legend(line_key(BLACK.stroke_width(2)));
+    draw_key(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -223,14 +241,9 @@ where
                 c.stroke_width(2),
             ))?
             .label(INDICATOR_NAMES[i])
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(line_key(c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+    draw_key(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -280,13 +293,8 @@ where
             BLACK.stroke_width(1),
         ))?
         .label(format!("alert level {}", ctx.alert_health_index))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
+        .legend(line_key(BLACK));
+    draw_key(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -357,7 +365,7 @@ where
             COLOURS[0].stroke_width(2),
         ))?
         .label("estimate")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLOURS[0].stroke_width(2)));
+        .legend(line_key(COLOURS[0].stroke_width(2)));
     if life_complete {
         chart
             .draw_series(LineSeries::new(
@@ -365,13 +373,7 @@ where
                 BLACK.stroke_width(2),
             ))?
             .label("truth (end of life at the last snapshot)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            .legend(line_key(BLACK.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    draw_key(&mut chart, SeriesLabelPosition::UpperRight)
 }
