@@ -34,7 +34,9 @@ pub use levels::{
     overall_levels, plain_kurtosis, rms, velocity_from_acceleration, velocity_rms, OverallLevels,
     ISO_VELOCITY_BAND_HZ,
 };
-pub use peaks::{interpolated_peak, refine_peak, tone_amplitude, tone_amplitudes, Peak};
+pub use peaks::{
+    interpolated_peak, refine_peak, refine_peaks, tone_amplitude, tone_amplitudes, Peak,
+};
 pub use spectrum::{amplitude_spectrum, Spectrum, Window, WindowTable};
 pub use welch::{welch, welch_psd, welch_scaled, WelchScaling};
 

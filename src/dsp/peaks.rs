@@ -28,140 +28,223 @@ const TONES_PER_PASS: usize = 16;
 
 /// [`tone_amplitude`] at each of `hz`, in one pass over the samples per sixteen lines.
 pub fn tone_amplitudes(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
-    let n = signal.len();
-    if n < 2 || fs.is_nan() || fs <= 0.0 {
-        return vec![0.0; hz.len()];
-    }
-    #[cfg(target_arch = "x86_64")]
-    if crate::dsp::has_avx2_fma() {
-        // SAFETY: the CPU has AVX2 and FMA, checked just above.
-        return unsafe { tone_passes_avx2_fma(signal, fs, hz) };
-    }
-    tone_passes::<false>(signal, fs, hz)
+    HannSamples::of(signal).amplitudes(fs, hz)
 }
 
-/// [`tone_passes`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+/// The Hann-windowed samples and the window's sum: what every read of the windowed DTFT
+/// of one signal shares, computed once ([`refine_peak`] reads the same signal in many
+/// passes).
+struct HannSamples {
+    windowed: Vec<f64>,
+    gain: f64,
+}
+
+impl HannSamples {
+    fn of(signal: &[f64]) -> HannSamples {
+        let n = signal.len();
+        // the window from one rotating phasor e^(j 2 pi i / n), renormalised every 1024
+        // samples (a cosine per sample costs more than every pass after it)
+        let (hs, hc) = (std::f64::consts::TAU / n.max(1) as f64).sin_cos();
+        let (mut hr, mut hi) = (1.0_f64, 0.0_f64);
+        let mut windowed = Vec::with_capacity(n);
+        for (i, &x) in signal.iter().enumerate() {
+            windowed.push((0.5 - 0.5 * hr) * x);
+            (hr, hi) = (hr * hc - hi * hs, hr * hs + hi * hc);
+            if i % 1024 == 1023 {
+                let m = hr.hypot(hi);
+                (hr, hi) = (hr / m, hi / m);
+            }
+        }
+        // sum of 0.5 - 0.5 cos(2 pi i / n) over i < n: n / 2 (n > 1)
+        let gain = if n > 1 { 0.5 * n as f64 } else { 0.0 };
+        HannSamples { windowed, gain }
+    }
+
+    /// The windowed DTFT's amplitude at each of `hz`.
+    fn amplitudes(&self, fs: f64, hz: &[f64]) -> Vec<f64> {
+        if self.windowed.len() < 2 || fs.is_nan() || fs <= 0.0 {
+            return vec![0.0; hz.len()];
+        }
+        #[cfg(target_arch = "x86_64")]
+        if crate::dsp::has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return unsafe { tone_passes_avx2_fma(self, fs, hz) };
+        }
+        tone_passes(self, fs, hz)
+    }
+}
+
+/// [`tone_passes`] with AVX2 + FMA vectors: four resonators per register, up to four
+/// registers in flight per pass (the same recurrence and the same sums as
+/// [`tone_passes`], so the two agree to rounding). Safety: the CPU must have both.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tone_passes_avx2_fma(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
-    tone_passes::<true>(signal, fs, hz)
-}
-
-/// Every chunk of up to sixteen lines in one pass each; `FMA` fuses multiply-adds.
-#[inline(always)]
-fn tone_passes<const FMA: bool>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
+unsafe fn tone_passes_avx2_fma(samples: &HannSamples, fs: f64, hz: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(hz.len());
     for chunk in hz.chunks(TONES_PER_PASS) {
-        out.extend(match chunk.len() {
-            1 => tone_pass::<1, FMA>(signal, fs, chunk),
-            2 => tone_pass::<2, FMA>(signal, fs, chunk),
-            3 | 4 => tone_pass::<4, FMA>(signal, fs, chunk),
-            5..=8 => tone_pass::<8, FMA>(signal, fs, chunk),
-            _ => tone_pass::<TONES_PER_PASS, FMA>(signal, fs, chunk),
-        });
+        let coeff = resonator_coefficients(fs, chunk);
+        let (s1, s2) = match chunk.len().div_ceil(4) {
+            1 => resonate_avx2_fma::<1>(&samples.windowed, &coeff),
+            2 => resonate_avx2_fma::<2>(&samples.windowed, &coeff),
+            3 => resonate_avx2_fma::<3>(&samples.windowed, &coeff),
+            _ => resonate_avx2_fma::<4>(&samples.windowed, &coeff),
+        };
+        out.extend(
+            (0..chunk.len()).map(|k| resonator_amplitude(s1[k], s2[k], coeff[k], samples.gain)),
+        );
     }
     out
 }
 
-/// One pass: up to `K` lines, each a Goertzel resonator fed the Hann-windowed samples,
-/// `s_i = w_i x_i + 2 cos(w) s_(i-1) - s_(i-2)`; `|s_(n-1) - e^(-jw) s_(n-2)|` is then the
-/// magnitude of the windowed DTFT at `w`, any `w` (not only a bin). Two operations per
-/// sample and line, against six for a rotating phasor. The window itself comes from one
-/// rotating phasor, renormalised every 1024 samples.
-#[inline(always)]
-fn tone_pass<const K: usize, const FMA: bool>(signal: &[f64], fs: f64, hz: &[f64]) -> Vec<f64> {
-    let n = signal.len();
-    let mut coeff = [0.0_f64; K];
-    for (k, &f) in hz.iter().enumerate().take(K) {
-        coeff[k] = 2.0 * (std::f64::consts::TAU * f / fs).cos();
+/// `2 cos(2 pi f / fs)` of each line, padded with zeros to [`TONES_PER_PASS`].
+fn resonator_coefficients(fs: f64, hz: &[f64]) -> [f64; TONES_PER_PASS] {
+    let mut coeff = [0.0_f64; TONES_PER_PASS];
+    for (c, &f) in coeff.iter_mut().zip(hz) {
+        *c = 2.0 * (std::f64::consts::TAU * f / fs).cos();
     }
-    let (hs, hc) = (std::f64::consts::TAU / n as f64).sin_cos();
-    let (mut hr, mut hi) = (1.0_f64, 0.0_f64); // e^{j 2 pi i / n}, for the window
-    let (mut s1, mut s2, mut gain) = ([0.0_f64; K], [0.0_f64; K], 0.0);
-    for (i, &x) in signal.iter().enumerate() {
-        let w = 0.5 - 0.5 * hr;
-        let wx = w * x;
-        gain += w;
-        for k in 0..K {
-            let s0 = if FMA {
-                coeff[k].mul_add(s1[k], wx - s2[k])
-            } else {
-                wx + coeff[k] * s1[k] - s2[k]
-            };
-            s2[k] = s1[k];
-            s1[k] = s0;
-        }
-        let nhr = hr * hc - hi * hs;
-        hi = hr * hs + hi * hc;
-        hr = nhr;
-        if i % 1024 == 1023 {
-            let m = (hr * hr + hi * hi).sqrt();
-            hr /= m;
-            hi /= m;
+    coeff
+}
+
+/// The windowed DTFT's amplitude from a resonator's last two states.
+fn resonator_amplitude(s1: f64, s2: f64, coeff: f64, gain: f64) -> f64 {
+    let power = s1 * s1 + s2 * s2 - coeff * s1 * s2;
+    if gain <= 0.0 {
+        0.0
+    } else {
+        2.0 * power.max(0.0).sqrt() / gain
+    }
+}
+
+/// The resonators of the first `4 V` coefficients over `windowed`: their last two states.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn resonate_avx2_fma<const V: usize>(
+    windowed: &[f64],
+    coeff: &[f64; TONES_PER_PASS],
+) -> ([f64; TONES_PER_PASS], [f64; TONES_PER_PASS]) {
+    use std::arch::x86_64::{
+        __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd, _mm256_sub_pd,
+    };
+    let mut c = [_mm256_setzero_pd(); V];
+    for (v, c) in c.iter_mut().enumerate() {
+        // SAFETY: 4 v + 3 < 4 V <= TONES_PER_PASS, inside `coeff`
+        *c = unsafe { _mm256_loadu_pd(coeff.as_ptr().add(4 * v)) };
+    }
+    let (mut s1, mut s2): ([__m256d; V], [__m256d; V]) =
+        ([_mm256_setzero_pd(); V], [_mm256_setzero_pd(); V]);
+    for &wx in windowed {
+        let x = _mm256_set1_pd(wx);
+        for v in 0..V {
+            let s0 = _mm256_fmadd_pd(c[v], s1[v], _mm256_sub_pd(x, s2[v]));
+            s2[v] = s1[v];
+            s1[v] = s0;
         }
     }
-    (0..hz.len().min(K))
-        .map(|k| {
-            let power = s1[k] * s1[k] + s2[k] * s2[k] - coeff[k] * s1[k] * s2[k];
-            if gain <= 0.0 {
-                0.0
-            } else {
-                2.0 * power.max(0.0).sqrt() / gain
+    let (mut out1, mut out2) = ([0.0; TONES_PER_PASS], [0.0; TONES_PER_PASS]);
+    for v in 0..V {
+        // SAFETY: as above, 4 lanes from 4 v inside the arrays
+        unsafe {
+            _mm256_storeu_pd(out1.as_mut_ptr().add(4 * v), s1[v]);
+            _mm256_storeu_pd(out2.as_mut_ptr().add(4 * v), s2[v]);
+        }
+    }
+    (out1, out2)
+}
+
+/// Every chunk of up to sixteen lines in one pass each (the portable build).
+fn tone_passes(samples: &HannSamples, fs: f64, hz: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(hz.len());
+    for chunk in hz.chunks(TONES_PER_PASS) {
+        let coeff = resonator_coefficients(fs, chunk);
+        let (mut s1, mut s2) = ([0.0_f64; TONES_PER_PASS], [0.0_f64; TONES_PER_PASS]);
+        for &wx in &samples.windowed {
+            for k in 0..chunk.len() {
+                let s0 = wx + coeff[k] * s1[k] - s2[k];
+                s2[k] = s1[k];
+                s1[k] = s0;
             }
-        })
-        .collect()
+        }
+        out.extend(
+            (0..chunk.len()).map(|k| resonator_amplitude(s1[k], s2[k], coeff[k], samples.gain)),
+        );
+    }
+    out
 }
 
 /// Points of the windowed DTFT read per narrowing pass of [`refine_peak`].
 const REFINE_POINTS: usize = 8;
 
-/// The strongest line in [low_hz, high_hz], read from the samples: the best FFT bin
-/// of the band (Hann, no padding), then a grid search of the windowed DTFT narrowing on
-/// the best point within one bin either side. Resolution: far below a bin for an
-/// isolated line.
+/// Where [`refine_peak`] stops narrowing: the interval's width in bins. The Hann main
+/// lobe is flat to 1e-6 of the peak within a thousandth of a bin of it.
+const REFINED_TO_BINS: f64 = 1e-3;
+
+/// The strongest line in [low_hz, high_hz], read from the samples: the best point of a
+/// half-bin scan of the Hann-windowed DTFT, then a grid search narrowing on the best
+/// point within one bin either side, to a thousandth of a bin (the amplitude's error
+/// there is below 1e-6 of it). Resolution: far below a bin for an isolated line.
 pub fn refine_peak(signal: &[f64], fs: f64, low_hz: f64, high_hz: f64) -> Result<Peak, DspError> {
+    Ok(refine_peaks(signal, fs, &[(low_hz, high_hz)])?[0])
+}
+
+/// [`refine_peak`] in each of `bands_hz` of one signal, windowed once for all of them.
+pub fn refine_peaks(
+    signal: &[f64],
+    fs: f64,
+    bands_hz: &[(f64, f64)],
+) -> Result<Vec<Peak>, DspError> {
     check_signal(signal, fs, 16)?;
-    let (low_hz, high_hz) = fit_band((low_hz, high_hz), fs)?;
+    let samples = HannSamples::of(signal);
     let df = fs / signal.len() as f64;
-    // Coarse scan at half-bin spacing: never misses a line between two bins.
-    let mut best = Peak {
-        hz: low_hz,
-        amplitude: -1.0,
-    };
-    let steps = (((high_hz - low_hz) / (0.5 * df)).ceil() as usize).max(1);
-    let scan: Vec<f64> = (0..=steps)
-        .map(|k| low_hz + (high_hz - low_hz) * k as f64 / steps as f64)
-        .collect();
-    for (&hz, a) in scan.iter().zip(tone_amplitudes(signal, fs, &scan)) {
-        if a > best.amplitude {
-            best = Peak { hz, amplitude: a };
+    bands_hz
+        .iter()
+        .map(|&band| Ok(samples.strongest_line(fs, df, fit_band(band, fs)?)))
+        .collect()
+}
+
+impl HannSamples {
+    /// [`refine_peak`]'s search in a band already checked; `df` the bin width [Hz].
+    fn strongest_line(&self, fs: f64, df: f64, (low_hz, high_hz): (f64, f64)) -> Peak {
+        // Coarse scan at half-bin spacing: never misses a line between two bins.
+        let mut best = Peak {
+            hz: low_hz,
+            amplitude: -1.0,
+        };
+        let steps = (((high_hz - low_hz) / (0.5 * df)).ceil() as usize).max(1);
+        let scan: Vec<f64> = (0..=steps)
+            .map(|k| low_hz + (high_hz - low_hz) * k as f64 / steps as f64)
+            .collect();
+        for (&hz, a) in scan.iter().zip(self.amplitudes(fs, &scan)) {
+            if a > best.amplitude {
+                best = Peak { hz, amplitude: a };
+            }
+        }
+        // Then narrow one bin around it: eight points per pass (read together, about the
+        // cost of one), the interval shrunk to the two spacings around the best of them.
+        let (mut a, mut b) = (
+            (best.hz - 0.5 * df).max(low_hz),
+            (best.hz + 0.5 * df).min(high_hz),
+        );
+        let mut peak = best;
+        while b - a > REFINED_TO_BINS * df {
+            let step = (b - a) / (REFINE_POINTS + 1) as f64;
+            let points: Vec<f64> = (1..=REFINE_POINTS).map(|k| a + step * k as f64).collect();
+            let amplitudes = self.amplitudes(fs, &points);
+            let j = (0..REFINE_POINTS)
+                .max_by(|&i, &k| amplitudes[i].total_cmp(&amplitudes[k]))
+                .unwrap_or(0);
+            peak = Peak {
+                hz: points[j],
+                amplitude: amplitudes[j],
+            };
+            (a, b) = (points[j] - step, points[j] + step);
+        }
+        if peak.amplitude >= best.amplitude {
+            peak
+        } else {
+            best
         }
     }
-    // Then narrow one bin around it: eight points per pass (read together, about the
-    // cost of one), the interval shrunk to the two spacings around the best of them.
-    let (mut a, mut b) = (
-        (best.hz - 0.5 * df).max(low_hz),
-        (best.hz + 0.5 * df).min(high_hz),
-    );
-    let mut peak = best;
-    while b - a > 1e-6 * df {
-        let step = (b - a) / (REFINE_POINTS + 1) as f64;
-        let points: Vec<f64> = (1..=REFINE_POINTS).map(|k| a + step * k as f64).collect();
-        let amplitudes = tone_amplitudes(signal, fs, &points);
-        let j = (0..REFINE_POINTS)
-            .max_by(|&i, &k| amplitudes[i].total_cmp(&amplitudes[k]))
-            .unwrap_or(0);
-        peak = Peak {
-            hz: points[j],
-            amplitude: amplitudes[j],
-        };
-        (a, b) = (points[j] - step, points[j] + step);
-    }
-    Ok(if peak.amplitude >= best.amplitude {
-        peak
-    } else {
-        best
-    })
 }
 
 /// The strongest bin of a Hann amplitude spectrum in [low_hz, high_hz], refined by
@@ -263,7 +346,7 @@ mod tests {
         let fs = 12_000.0;
         let x = crate::dsp::synthetic::white_noise(12_000, 1.0, 12);
         let hz: Vec<f64> = (1..=21).map(|k| 13.7 * k as f64).collect();
-        let portable = tone_passes::<false>(&x, fs, &hz);
+        let portable = tone_passes(&HannSamples::of(&x), fs, &hz);
         for (a, b) in tone_amplitudes(&x, fs, &hz).iter().zip(&portable) {
             assert!((a - b).abs() <= 1e-9 * b.max(1e-3), "{a} vs {b}");
         }

@@ -8,7 +8,7 @@ use super::error::ModelError;
 use super::params::ModelConfig;
 use super::simulate::simulate;
 use crate::bearing::Bearing;
-use crate::dsp::refine_peak;
+use crate::dsp::refine_peaks;
 use serde::Serialize;
 
 /// One expected line and what the signal shows there.
@@ -60,25 +60,33 @@ pub fn expected_lines(
     harmonics: u32,
     sidebands: u32,
 ) -> Result<Vec<ExpectedLine>, ModelError> {
-    let mut out = Vec::new();
-    for (name, hz) in expected_line_frequencies(bpfi_hz, shaft_hz, harmonics, sidebands) {
-        if hz > 0.45 * fs {
-            continue;
-        }
-        // The model has no slip: its lines sit at the kinematic frequencies, so a narrow
-        // band (0.2 %, at least one bin) keeps neighbouring families out (on the
-        // SKF-6205, 3 x BPFO is 0.7 % below 2 x BPFI).
-        let bin = fs / signal.len().max(1) as f64;
-        let half = (0.002 * hz).max(bin).min(0.25 * shaft_hz);
-        let p = refine_peak(signal, fs, hz - half, hz + half)?;
-        out.push(ExpectedLine {
+    let lines: Vec<(String, f64)> =
+        expected_line_frequencies(bpfi_hz, shaft_hz, harmonics, sidebands)
+            .into_iter()
+            .filter(|&(_, hz)| hz <= 0.45 * fs)
+            .collect();
+    // The model has no slip: its lines sit at the kinematic frequencies, so a narrow
+    // band (0.2 %, at least one bin) keeps neighbouring families out (on the
+    // SKF-6205, 3 x BPFO is 0.7 % below 2 x BPFI).
+    let bin = fs / signal.len().max(1) as f64;
+    let bands: Vec<(f64, f64)> = lines
+        .iter()
+        .map(|&(_, hz)| {
+            let half = (0.002 * hz).max(bin).min(0.25 * shaft_hz);
+            (hz - half, hz + half)
+        })
+        .collect();
+    let peaks = refine_peaks(signal, fs, &bands)?;
+    Ok(lines
+        .into_iter()
+        .zip(peaks)
+        .map(|((name, hz), p)| ExpectedLine {
             name,
             hz,
             measured_hz: p.hz,
             amplitude: p.amplitude,
-        });
-    }
-    Ok(out)
+        })
+        .collect())
 }
 
 /// 1 x BPFI amplitude of the measured signal (see `Signals::measured`) against the
