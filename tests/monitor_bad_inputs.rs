@@ -1,4 +1,4 @@
-//! Every bad-input class through the monitor's core (MonitorCore, no DDS, explicit time):
+//! Every bad-input class through the monitor's core (MessageMonitor, no DDS, explicit time):
 //! good data gives reports; the bad message is dropped or flagged and /diagnostics names
 //! the problem (level WARN or ERROR, an `input_<kind>` counter); the next good data is
 //! analysed normally.
@@ -7,9 +7,9 @@ use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::{Float64, Header};
 use bearing_monitor::ros::messages::{ShaftSpeed, VibrationBatch};
-use bearing_monitor::ros::monitor_node::core::MonitorCore;
-use bearing_monitor::ros::monitor_node::expectations::ExpectationCache;
-use bearing_monitor::ros::monitor_node::params::MonitorSettings;
+use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 
 const FS: f64 = 12_000.0;
 const N: usize = 1_200; // 0.1 s batches
@@ -17,7 +17,7 @@ const FRAME: &str = "de_accel";
 
 /// A monitor fed a continuous 157 Hz + noise-like signal, with time = 100 s + data time.
 struct Rig {
-    core: MonitorCore,
+    core: MessageMonitor,
     /// Index of the next batch.
     k: usize,
     rpm: f64,
@@ -34,7 +34,7 @@ impl Rig {
     }
 
     fn with(settings: MonitorSettings) -> Rig {
-        let core = MonitorCore::new(settings, ExpectationCache::blocking()).expect("settings");
+        let core = MessageMonitor::new(settings, ExpectationCache::blocking()).expect("settings");
         Rig {
             core,
             k: 0,
@@ -350,7 +350,7 @@ fn an_unknown_bearing_id_is_refused() {
         bearing: "NOPE-0000".into(),
         ..MonitorSettings::default()
     };
-    let e = MonitorCore::new(settings, ExpectationCache::blocking())
+    let e = MessageMonitor::new(settings, ExpectationCache::blocking())
         .err()
         .expect("an unknown bearing is refused");
     assert!(e.contains("NOPE-0000"), "{e}");

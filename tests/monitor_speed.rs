@@ -1,4 +1,4 @@
-//! The monitor under a varying speed (issue 14), in process (MonitorCore, no DDS): the
+//! The monitor under a varying speed (issue 14), in process (MessageMonitor, no DDS): the
 //! simulator's run-up 600 -> 1800 r/min in 10 s with an inner-race defect, as bearing_sim
 //! publishes it (VibrationBatch of 0.1 s, ShaftSpeed at 10 Hz stamped at data time,
 //! TachometerPulses once per turn).
@@ -27,9 +27,9 @@ use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
-use bearing_monitor::ros::monitor_node::core::MonitorCore;
-use bearing_monitor::ros::monitor_node::expectations::ExpectationCache;
-use bearing_monitor::ros::monitor_node::params::MonitorSettings;
+use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 use common::run_up::{run_up_rpm, simulate_run_up, FS};
 
 const BATCH: usize = 2560;
@@ -86,7 +86,7 @@ fn value(status: &DiagnosticStatus, key: &str) -> String {
 fn monitor(settings: MonitorSettings) -> Vec<Hop> {
     let tacho = settings.speed_input == "tacho";
     let estimate = settings.speed_input == "estimate";
-    let mut core = MonitorCore::new(settings, ExpectationCache::blocking()).unwrap();
+    let mut core = MessageMonitor::new(settings, ExpectationCache::blocking()).unwrap();
     let mut hops = Vec::new();
     for b in run_up() {
         let now = START_S + b.t0 + BATCH as f64 / FS;

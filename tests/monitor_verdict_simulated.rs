@@ -10,9 +10,9 @@ use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
-use bearing_monitor::ros::monitor_node::core::MonitorCore;
-use bearing_monitor::ros::monitor_node::expectations::ExpectationCache;
-use bearing_monitor::ros::monitor_node::params::MonitorSettings;
+use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
 use bearing_monitor::ros::sim_node::profile::SpeedProfile;
@@ -60,7 +60,7 @@ fn run_sim_with(
 ) -> (Vec<Hop>, DiagnosticStatus) {
     let bearing = Catalog::builtin().get(&s.bearing).unwrap().clone();
     let mut sim = Simulation::new(&bearing, &model_config(s)).unwrap();
-    let mut core = MonitorCore::new(monitor, ExpectationCache::blocking()).unwrap();
+    let mut core = MessageMonitor::new(monitor, ExpectationCache::blocking()).unwrap();
     let fs = s.sample_rate;
     let (mut t, mut rpm_now) = (0.0, s.rpm);
     let mut hops = Vec::new();

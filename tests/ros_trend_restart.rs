@@ -20,7 +20,7 @@ mod common;
 use std::time::{Duration, Instant};
 
 use bearing_monitor::io::trend_store::{StoredPoint, TrendStore};
-use bearing_monitor::ros::monitor_node::params::MonitorSettings;
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::trend::{AlarmStage, EngineState, TrendEngine};
 use common::ros_procs::{require_netns, spawn, watch, Node, MONITOR, SIM};
 use common::TempDir;

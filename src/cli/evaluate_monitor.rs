@@ -1,5 +1,5 @@
 //! `bearing evaluate --monitor`: every labelled case of a manifest played twice in a row
-//! through [`MonitorCore`] (the live node's logic, default parameters), beside
+//! through [`MessageMonitor`] (the live node's logic, default parameters), beside
 //! `bearing diagnose`'s verdict on the whole record: per record the diagnosis, the
 //! monitor's verdicts over the second pass's hops, the first hop naming the truth and the
 //! last /diagnostics message; a confusion matrix over hops, wrong-family hops, the
@@ -17,9 +17,9 @@ use crate::io::read_recording;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
-use crate::ros::monitor_node::core::MonitorCore;
-use crate::ros::monitor_node::expectations::ExpectationCache;
-use crate::ros::monitor_node::params::MonitorSettings;
+use crate::ros::monitor_node::message_monitor::MessageMonitor;
+use crate::monitor::ExpectationCache;
+use crate::monitor::MonitorSettings;
 
 use super::evaluate::{evaluate, map_on_threads};
 use super::replay::settings_of;
@@ -52,8 +52,8 @@ pub fn play(
     passes: usize,
     settings: &MonitorSettings,
     spoil: Spoil,
-) -> Result<(Vec<FaultSeverity>, MonitorCore)> {
-    let mut core = MonitorCore::new(settings.clone(), ExpectationCache::blocking())
+) -> Result<(Vec<FaultSeverity>, MessageMonitor)> {
+    let mut core = MessageMonitor::new(settings.clone(), ExpectationCache::blocking())
         .map_err(anyhow::Error::msg)?;
     let spoiled = spoil == Spoil::Spoiled;
     let signal = samples.repeat(passes);

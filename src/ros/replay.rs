@@ -1,4 +1,4 @@
-//! The offline monitor: [`MonitorCore`] run on a bag's messages in log-time order, with
+//! The offline monitor: [`MessageMonitor`] run on a bag's messages in log-time order, with
 //! the bag's time as the monitor's clock. No DDS, no threads (model predictions are
 //! computed in place): the same bag and settings give the same outputs on every run.
 
@@ -12,10 +12,11 @@ use crate::ros::messages::std_msgs::Float64;
 use crate::ros::messages::{
     ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
 };
-use crate::ros::monitor_node::core::MonitorCore;
-use crate::ros::monitor_node::expectations::ExpectationCache;
-use crate::ros::monitor_node::params::MonitorSettings;
-use crate::ros::monitor_node::speed_sources::SpeedInput;
+use crate::ros::monitor_node::message_monitor::MessageMonitor;
+use crate::monitor::ExpectationCache;
+use crate::monitor::MonitorSettings;
+use crate::monitor::SpeedInput;
+use crate::ros::monitor_node::speed_sources;
 
 /// The bag topics the monitor reads.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -43,7 +44,7 @@ impl InputTopics {
     /// The default topics, the speed's as the node names it for `speed_input`
     /// (`/shaft_speed`, `/joint_states`, `/tacho`).
     pub fn for_speed_input(speed_input: &str) -> InputTopics {
-        let topic = SpeedInput::of(speed_input).topic().unwrap_or("shaft_speed");
+        let topic = speed_sources::topic(SpeedInput::of(speed_input)).unwrap_or("shaft_speed");
         InputTopics {
             shaft_speed: format!("/{topic}"),
             ..InputTopics::default()
@@ -96,7 +97,7 @@ pub fn replay(
     node_name: &str,
     mut sink: impl FnMut(u64, ReplayOutput) -> Result<(), BagError>,
 ) -> Result<ReplayStats, String> {
-    let mut core = MonitorCore::new(settings.clone(), ExpectationCache::blocking())?;
+    let mut core = MessageMonitor::new(settings.clone(), ExpectationCache::blocking())?;
     let imu = settings.vibration_input == "imu";
     let speed_input = SpeedInput::of(&settings.speed_input);
     let vibration_topic = if imu { &topics.imu } else { &topics.vibration };

@@ -10,14 +10,8 @@ use crate::monitor::TrendUpdate;
 use crate::trend::indicators::{INDICATOR_COUNT, INDICATOR_NAMES};
 use crate::trend::AlarmStage;
 
-/// A marked line of a spectrum: its name (`BPFI`, `2xBPFI`, `BPFI-1xFR`) and frequency [Hz].
-#[derive(Debug, Clone, PartialEq)]
-pub struct MarkedLine {
-    /// Line name.
-    pub name: String,
-    /// Line frequency [Hz].
-    pub hz: f64,
-}
+/// A marked line of a spectrum (the core's: a hop's spectra mark them).
+pub use crate::monitor::MarkedLine;
 
 impl DiagnosticSpectrum {
     /// The message for `spectrum` of `kind` (`RAW`, `ENVELOPE`, `MODEL`) with `lines`

@@ -5,7 +5,8 @@
 //! `fault_severity`, `spectrum`, `speed_estimate` (with `nominal_rpm`) and `/diagnostics`. All names are relative, so `__ns`
 //! and remapping work. Parameters: see [`params`] and params/monitor.yaml; with
 //! `use_sim_time:=true` the monitor's time (staleness, /diagnostics stamps) is the latest
-//! `/clock` (rosgraph_msgs/Clock, e.g. from `bearing_play`). The logic is [`core`].
+//! `/clock` (rosgraph_msgs/Clock, e.g. from `bearing_play`). The logic is the library's
+//! [`crate::monitor::MonitorCore`], on messages through [`message_monitor`].
 //!
 //! Runtime: tokio (multi-thread) runs the spinner, one task per subscription (decode,
 //! hand to the [`pool`]) and the /diagnostics loop; the hops are analysed on
@@ -14,17 +15,12 @@
 //! (subscriptions, /diagnostics loop), which the managed variant (`lifecycle: true`,
 //! [`managed`]) drives from the lifecycle_msgs services.
 
-pub mod analysis;
-mod channel_status;
 pub mod clock;
-pub mod core;
-pub mod expectations;
-pub mod hop_report;
-pub mod hop_speed;
+pub mod hop_messages;
 pub mod managed;
+pub mod message_monitor;
 pub mod params;
 pub mod pool;
-pub mod speed_estimator;
 pub mod speed_sources;
 pub mod trend_writer;
 
@@ -50,11 +46,12 @@ use crate::ros::qos;
 use crate::ros::reports;
 use crate::ros::runtime::{cores, runtime, sleep, spawn_spinner};
 
+use crate::monitor::{ExpectationCache, MonitorCore, MonitorSettings, SpeedInput};
+
 use self::clock::MonitorClock;
-use expectations::ExpectationCache;
-use params::{declared, validate, MonitorSettings};
+use message_monitor::HopOutput;
+use params::{declared, validate};
 use pool::{AnalysisPool, Input, Workers};
-use speed_sources::SpeedInput;
 use trend_writer::TrendPersistence;
 
 /// Messages a worker's queue holds per shard before the subscription waits (DDS then
@@ -85,7 +82,7 @@ struct HopPublishers {
 }
 
 impl HopPublishers {
-    fn publish(&self, out: analysis::HopOutput) {
+    fn publish(&self, out: HopOutput) {
         if !self.active.load(Ordering::Relaxed) {
             return;
         }
@@ -246,7 +243,7 @@ pub fn activate(node: &mut Node, w: &Wiring, c: &Configured) -> anyhow::Result<A
         }));
     }
     let speed_input = SpeedInput::of(&start.speed_input);
-    if let Some(topic) = speed_input.topic() {
+    if let Some(topic) = speed_sources::topic(speed_input) {
         let q = &input_qos;
         let (rt, p) = (&w.rt, pool);
         tasks.push(match speed_input {
@@ -320,7 +317,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, json: bool) -> anyhow::Result<()> {
     setup.warn_ignored_overrides();
     let start: MonitorSettings = setup.start_settings();
     // refuse a bad start-up bearing before any participant exists
-    core::MonitorCore::new(start.clone(), ExpectationCache::blocking())
+    MonitorCore::new(start.clone(), ExpectationCache::blocking())
         .map_err(|e| anyhow::anyhow!("parameter {e}"))?;
     let settings = Arc::new(Mutex::new(start.clone()));
     let (_context, mut node) = setup.create_node(Box::new(validate), apply_to_shared(&settings))?;

@@ -1,5 +1,5 @@
 //! The monitor's analysis spread over the cores: `threads` dedicated worker threads, each
-//! owning one [`MonitorCore`] (a shard) that holds the channels routed to it. A channel
+//! owning one [`MessageMonitor`] (a shard) that holds the channels routed to it. A channel
 //! (frame_id) is bound to one shard at first sight, the shard with the most room, so its
 //! hops run in order on one thread; shaft speeds go to every shard. Each shard has a
 //! bounded input queue (`queue_depth` messages): when it is full, [`AnalysisPool::dispatch`]
@@ -21,12 +21,9 @@ use crate::ros::messages::sensor_msgs::{Imu, JointState};
 use crate::ros::messages::std_msgs::{Float64, Header};
 use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 
-use super::analysis::HopOutput;
 use super::clock::MonitorClock;
-use super::core::MonitorCore;
-use super::expectations::ExpectationCache;
-use super::params::MonitorSettings;
-use crate::monitor::{LongDiagnoser, TrendResume};
+use super::message_monitor::{HopOutput, MessageMonitor};
+use crate::monitor::{ExpectationCache, LongDiagnoser, MonitorSettings, TrendResume};
 
 /// One input message with its wall-clock arrival (the start of the hop latency).
 pub enum Input {
@@ -73,7 +70,7 @@ pub struct Workers {
 }
 
 struct Shard {
-    core: Arc<Mutex<MonitorCore>>,
+    core: Arc<Mutex<MessageMonitor>>,
     queue: mpsc::Sender<Input>,
     /// Most channels this shard holds.
     share: usize,
@@ -142,7 +139,7 @@ impl AnalysisPool {
         for k in 0..n {
             let share = start.max_channels / n + usize::from(k < start.max_channels % n);
             let core = Arc::new(Mutex::new(
-                MonitorCore::new(shard_settings(start, share), cache.clone())?
+                MessageMonitor::new(shard_settings(start, share), cache.clone())?
                     .with_long_diagnoser(long.clone())
                     .with_trend_resume(resume.clone()),
             ));
@@ -280,7 +277,7 @@ pub fn status_name(node_name: &str, namespace: &str, frame_id: &str) -> String {
 
 /// One analysis thread: takes its shard's inputs in order until the pool is dropped.
 struct Worker {
-    core: Arc<Mutex<MonitorCore>>,
+    core: Arc<Mutex<MessageMonitor>>,
     settings: Arc<Mutex<MonitorSettings>>,
     share: usize,
     clock: Arc<MonitorClock>,

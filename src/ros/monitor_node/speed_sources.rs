@@ -1,5 +1,6 @@
-//! The monitor's speed inputs (`speed_input`), read into the measured speed track
-//! ([`SpeedTrack`]):
+//! The monitor's speed inputs (`speed_input`, [`SpeedInput`]): their topics, and their
+//! messages read into the core's speed samples and pulses (the measured speed track,
+//! [`crate::monitor::SpeedTrack`]):
 //! - `shaft_speed`: ShaftSpeed [r/min], stamped: interpolated between samples;
 //! - `float64`: std_msgs/Float64 in `speed_unit`, no stamp: held until the next;
 //! - `joint_state`: sensor_msgs/JointState, the velocity [rad/s] of the joint
@@ -7,43 +8,20 @@
 //! - `tacho`: TachometerPulses, pulse times converted to speed as `tachorpm` does
 //!   (missed and spurious pulses repaired), the profile of a window from its pulses;
 //! - `estimate`: no speed topic; the speed of each hop comes from the vibration itself
-//!   (see [`super::hop_speed`]).
+//!   (see [`crate::monitor::channel::speed`]).
 
-use crate::monitor::{InputProblem, SpeedUnit};
+use crate::monitor::{InputProblem, SpeedInput, SpeedUnit};
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::sensor_msgs::JointState;
 use crate::ros::messages::TachometerPulses;
 
-/// Where the monitor's shaft speed comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpeedInput {
-    ShaftSpeed,
-    Float64,
-    JointState,
-    Tacho,
-    Estimate,
-}
-
-impl SpeedInput {
-    /// The `speed_input` parameter's value (validated: an unknown one is `shaft_speed`).
-    pub fn of(text: &str) -> SpeedInput {
-        match text {
-            "float64" => SpeedInput::Float64,
-            "joint_state" => SpeedInput::JointState,
-            "tacho" => SpeedInput::Tacho,
-            "estimate" => SpeedInput::Estimate,
-            _ => SpeedInput::ShaftSpeed,
-        }
-    }
-
-    /// The topic the node subscribes to (relative; none for `estimate`).
-    pub fn topic(self) -> Option<&'static str> {
-        match self {
-            SpeedInput::ShaftSpeed | SpeedInput::Float64 => Some("shaft_speed"),
-            SpeedInput::JointState => Some("joint_states"),
-            SpeedInput::Tacho => Some("tacho"),
-            SpeedInput::Estimate => None,
-        }
+/// The topic the node subscribes to for `input` (relative; none for `estimate`).
+pub fn topic(input: SpeedInput) -> Option<&'static str> {
+    match input {
+        SpeedInput::ShaftSpeed | SpeedInput::Float64 => Some("shaft_speed"),
+        SpeedInput::JointState => Some("joint_states"),
+        SpeedInput::Tacho => Some("tacho"),
+        SpeedInput::Estimate => None,
     }
 }
 

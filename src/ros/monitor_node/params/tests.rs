@@ -1,4 +1,5 @@
 use super::*;
+use crate::monitor::settings::DEFAULT_TREND_DB;
 
 #[test]
 fn defaults_pass_and_bad_values_are_refused_with_a_reason() {
@@ -93,4 +94,58 @@ fn the_trend_store_defaults_under_ros_home() {
     assert!(p.ends_with("bearing_monitor/trends.sqlite"), "{p:?}");
     assert!(!p.to_string_lossy().contains('$'), "{p:?}");
     assert!(crate::trend::TrendEngine::new(s.trend()).is_ok());
+}
+
+/// The declared defaults are the settings' defaults: applied to settings that differ in
+/// every field, they give `MonitorSettings::default()` back (the two names written out,
+/// `imu_axis` and `speed_unit`, included).
+#[test]
+fn the_declared_defaults_are_the_settings_defaults() {
+    let mut s = MonitorSettings {
+        bearing: "SKF-6203".into(),
+        bearing_geometry: vec![9.0, 7.94e-3, 39.04e-3, 0.0],
+        window_s: 3.0,
+        window_max_s: 4.0,
+        hop_s: 0.25,
+        reliable: true,
+        vibration_input: "imu".into(),
+        imu_axis: ImuAxis::X,
+        imu_batch_size: 17,
+        speed_input: "tacho".into(),
+        speed_unit: SpeedUnit::Hz,
+        speed_joint: "motor".into(),
+        nominal_rpm: 1.0,
+        speed_search_fraction: 0.2,
+        order_tracking: "off".into(),
+        order_tracking_speed_change: 0.5,
+        load_n: 1.0,
+        use_model: false,
+        model_speed_bin_rpm: 1.0,
+        model_load_bin_n: 1.0,
+        diagnostics_rate_hz: 2.0,
+        stale_timeout_s: 3.0,
+        spectrum_max_bins: 65,
+        publish_spectrum: false,
+        max_batch_samples: 17,
+        max_channels: 2,
+        input_queue_depth: 2,
+        evidence_time_s: 1.0,
+        evidence_speed_jump: 0.1,
+        evidence_load_jump: 0.1,
+        long_block_s: 1.0,
+        long_block_interval_s: 1.0,
+        alarm_raise_hops: 1,
+        alarm_clear_hops: 1,
+        warn_defect_um: 1.0,
+        analysis_threads: 1,
+        lifecycle: true,
+        trend_interval_s: 1.0,
+        trend_db: String::new(),
+        trend_failure_peak_g: 1.0,
+        trend_prior_life_s: 100.0,
+    };
+    for (name, value) in declared() {
+        s.apply(name, &value);
+    }
+    assert_eq!(s, MonitorSettings::default());
 }

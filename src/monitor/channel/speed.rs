@@ -16,13 +16,9 @@
 use crate::diagnosis::resample_for_orders;
 use crate::dsp::order_tracking::SpeedProfile;
 use crate::monitor::{InputProblem, NoProfile, SpeedTrack};
-use crate::ros::messages::builtin_interfaces::Time;
-use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::ShaftSpeed;
+use crate::monitor::settings::{MonitorSettings, SpeedInput};
 
-use super::params::MonitorSettings;
 use super::speed_estimator::{SpeedEstimator, SPAN_S};
-use super::speed_sources::SpeedInput;
 
 /// The block a hop analyses and its speed.
 #[derive(Debug, Clone, PartialEq)]
@@ -178,14 +174,6 @@ impl ChannelSpeed {
             fs,
             shaft_hz,
             order_tracked: false,
-        })
-    }
-
-    /// The estimate as a ShaftSpeed stamped `stamp` (the hop's), for `speed_estimate`.
-    pub fn estimate_message(&self, stamp: Time, frame_id: &str) -> Option<ShaftSpeed> {
-        self.estimate_rpm.map(|rpm| ShaftSpeed {
-            header: Header::new(stamp, frame_id),
-            rpm,
         })
     }
 

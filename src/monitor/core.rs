@@ -1,27 +1,37 @@
-//! The monitor's logic without DDS: [`MonitorCore`] takes the input messages and an
-//! explicit time `now_s`, and returns the messages to publish. The live node drives it
-//! from its subscriptions (time: wall clock or `/clock`), the offline bag replay from a
-//! bag in stamp order, and tests directly; all run the same code.
+//! The monitor's logic on plain values: [`MonitorCore`] takes the inputs (vibration
+//! batches, IMU samples, speeds, tachometer pulses, as read from their messages by the
+//! node) and an explicit time `now_s`, and returns what each hop reports
+//! ([`HopResult`]) and the channels' /diagnostics statuses. The live node drives it from
+//! its subscriptions (time: wall clock or `/clock`), the offline bag replay from a bag in
+//! stamp order, and tests directly; all run the same code. Messages in and out are the
+//! node's (`ros::monitor_node::message_monitor`).
 
 use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::bearing::Bearing;
+use crate::monitor::channel::{Channel, ChannelStatus};
+use crate::monitor::expectations::ExpectationCache;
+use crate::monitor::hop_report::HopResult;
+use crate::monitor::settings::{resolve_bearing, MonitorSettings, SpeedInput};
 use crate::monitor::{
     check_assembled_batch, check_vibration_batch, hop_stagger, BatchLimits, CheckedBatch,
     Freshness, ImuBatcher, InputProblem, InputQuality, LongDiagnoser, SpeedFilter, SpeedLimits,
     SpeedTrack, SpeedUnit, TrendFeed, TrendResume,
 };
-use crate::ros::messages::builtin_interfaces::Time;
-use crate::ros::messages::diagnostic_msgs::DiagnosticArray;
-use crate::ros::messages::sensor_msgs::{Imu, JointState};
-use crate::ros::messages::std_msgs::{Float64, Header};
-use crate::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 
-use super::analysis::{Channel, HopOutput};
-use super::expectations::ExpectationCache;
-use super::params::{resolve_bearing, MonitorSettings};
-use super::speed_sources::{joint_speed_rad_s, pulse_times_s, stamp_s, SpeedInput, JOINT_UNIT};
+/// A vibration batch as its message carries it (VibrationBatch).
+#[derive(Debug, Clone, Copy)]
+pub struct VibrationInput<'a> {
+    /// The channel.
+    pub frame_id: &'a str,
+    /// The first sample's time [s].
+    pub stamp_s: f64,
+    pub sample_rate_hz: f64,
+    /// `m/s^2`, `g`, ... (see [`crate::monitor::vibration_scale`]).
+    pub unit: &'a str,
+    pub samples: &'a [f32],
+}
 
 /// The monitor's state: a rolling window per channel, the measured shaft speed (samples
 /// or pulses of the last seconds, [`SpeedTrack`]), input freshness, the bearing and the
@@ -135,80 +145,66 @@ impl MonitorCore {
         self.applied = current.clone();
     }
 
-    /// A VibrationBatch arrived at `now_s`; `arrived` (the wall-clock arrival, when the
+    /// A vibration batch arrived at `now_s`; `arrived` (the wall-clock arrival, when the
     /// hop latency is to be measured) is only used for the latency figures. A batch that
     /// fails the input checks is dropped and counted for /diagnostics.
     pub fn on_vibration(
         &mut self,
-        m: &VibrationBatch,
+        m: &VibrationInput,
         now_s: f64,
         arrived: Option<Instant>,
-    ) -> Option<HopOutput> {
-        let stamp_s = m.header.stamp.to_seconds();
+    ) -> Option<HopResult> {
         let limits = self.batch_limits();
-        let checked = check_vibration_batch(stamp_s, m.sample_rate, &m.unit, &m.samples, &limits);
+        let checked =
+            check_vibration_batch(m.stamp_s, m.sample_rate_hz, m.unit, m.samples, &limits);
         self.on_checked(
-            &m.header.frame_id,
-            stamp_s,
-            m.sample_rate,
+            m.frame_id,
+            m.stamp_s,
+            m.sample_rate_hz,
             checked,
             now_s,
             arrived,
         )
     }
 
-    /// An Imu sample arrived at `now_s`: batched to `imu_batch_size`, then analysed.
-    pub fn on_imu(&mut self, m: &Imu, now_s: f64, arrived: Option<Instant>) -> Option<HopOutput> {
-        let a = &m.linear_acceleration;
-        let value = self.applied.imu_axis.pick((a.x, a.y, a.z));
+    /// An IMU sample (`linear_acceleration` (x, y, z), stamped `stamp_s`) of the channel
+    /// `frame_id` arrived at `now_s`: batched to `imu_batch_size`, then analysed.
+    pub fn on_imu(
+        &mut self,
+        frame_id: &str,
+        stamp_s: f64,
+        acceleration: (f64, f64, f64),
+        now_s: f64,
+        arrived: Option<Instant>,
+    ) -> Option<HopResult> {
+        let value = self.applied.imu_axis.pick(acceleration);
         let n = self.applied.imu_batch_size;
-        let b = self.imu.push(m.header.stamp.to_seconds(), value, n)?;
+        let b = self.imu.push(stamp_s, value, n)?;
         let limits = self.batch_limits();
         let checked = check_assembled_batch(b.stamp_s, b.rate_hz, b.samples, &limits);
-        self.on_checked(
-            &m.header.frame_id,
-            b.stamp_s,
-            b.rate_hz,
-            checked,
-            now_s,
-            arrived,
-        )
+        self.on_checked(frame_id, b.stamp_s, b.rate_hz, checked, now_s, arrived)
     }
 
-    /// A ShaftSpeed arrived at `now_s`: NaN, negative, absurd and unconfirmed jumped
-    /// speeds are dropped and counted; 0 r/min is taken (analysis paused) and flagged.
-    /// Stamped samples are interpolated between (an unset stamp: held).
-    pub fn on_shaft_speed(&mut self, m: &ShaftSpeed, now_s: f64) {
-        self.on_speed(m.rpm, SpeedUnit::Rpm, stamp_s(&m.header.stamp), now_s);
-    }
-
-    /// A Float64 speed in `speed_unit` arrived at `now_s` (checked as a ShaftSpeed, held).
-    pub fn on_speed_f64(&mut self, m: &Float64, now_s: f64) {
-        self.on_speed(m.data, self.applied.speed_unit, None, now_s);
-    }
-
-    /// A JointState arrived at `now_s`: the velocity of `speed_joint` [rad/s], checked as
-    /// a ShaftSpeed; one without that joint is counted as unusable.
-    pub fn on_joint_state(&mut self, m: &JointState, now_s: f64) {
-        match joint_speed_rad_s(m, &self.applied.speed_joint) {
-            Ok(v) => self.on_speed(v, JOINT_UNIT, stamp_s(&m.header.stamp), now_s),
-            Err(problem) => self.quality.record(problem, now_s),
-        }
-    }
-
-    /// TachometerPulses arrived at `now_s`: the pulses join the track (windows take their
-    /// profile from them); the speed of the newest intervals is checked as a ShaftSpeed.
-    pub fn on_tacho(&mut self, m: &TachometerPulses, now_s: f64) {
-        let times = match pulse_times_s(m) {
-            Ok(t) => t,
-            Err(problem) => return self.quality.record(problem, now_s),
-        };
-        if let Some(rpm) = self.track.push_pulses(&times, m.pulses_per_revolution) {
+    /// Tachometer pulses (absolute times [s], `pulses_per_revolution`) arrived at `now_s`:
+    /// the pulses join the track (windows take their profile from them); the speed of the
+    /// newest intervals is checked as a speed sample.
+    pub fn on_pulses(&mut self, times_s: &[f64], pulses_per_revolution: u32, now_s: f64) {
+        if let Some(rpm) = self.track.push_pulses(times_s, pulses_per_revolution) {
             self.on_speed(rpm, SpeedUnit::Rpm, None, now_s);
         }
     }
 
-    fn on_speed(&mut self, value: f64, unit: SpeedUnit, stamp_s: Option<f64>, now_s: f64) {
+    /// A speed message arrived at `now_s` that holds no usable speed (`problem`):
+    /// counted for /diagnostics.
+    pub fn on_unreadable_speed(&mut self, problem: InputProblem, now_s: f64) {
+        self.quality.record(problem, now_s);
+    }
+
+    /// A speed sample `value` in `unit` arrived at `now_s`, stamped `stamp_s` (`None`:
+    /// held until the next, else interpolated between samples): NaN, negative, absurd and
+    /// unconfirmed jumped speeds are dropped and counted; 0 r/min is taken (analysis
+    /// paused) and flagged.
+    pub fn on_speed(&mut self, value: f64, unit: SpeedUnit, stamp_s: Option<f64>, now_s: f64) {
         match self
             .speed_filter
             .check(value, unit, &SpeedLimits::default())
@@ -249,7 +245,7 @@ impl MonitorCore {
         checked: Result<CheckedBatch, InputProblem>,
         now_s: f64,
         arrived: Option<Instant>,
-    ) -> Option<HopOutput> {
+    ) -> Option<HopResult> {
         self.vibration.arrived(now_s);
         let settings = &self.applied;
         if !self.channels.contains_key(frame) && self.channels.len() >= settings.max_channels {
@@ -304,9 +300,9 @@ impl MonitorCore {
         )
     }
 
-    /// The /diagnostics array at `now_s`, stamped `stamp`: one status per channel,
-    /// STALE when an input is older than `stale_timeout_s`.
-    pub fn diagnostics(&self, node_name: &str, stamp: Time, now_s: f64) -> DiagnosticArray {
+    /// The /diagnostics statuses at `now_s`: one per channel (one placeholder before the
+    /// first), STALE when an input is older than `stale_timeout_s`.
+    pub fn diagnostics(&self, node_name: &str, now_s: f64) -> Vec<ChannelStatus> {
         let timeout = self.applied.stale_timeout_s;
         // with speed_input estimate the speed comes with the vibration
         let estimated = SpeedInput::of(&self.applied.speed_input) == SpeedInput::Estimate;
@@ -330,112 +326,6 @@ impl MonitorCore {
             let placeholder = Channel::new("", &self.applied, window_s, 0.0);
             status.push(placeholder.status(&name, stale, &self.quality, now_s));
         }
-        DiagnosticArray::new(Header::new(stamp, ""), status)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
-
-    fn batch(k: usize, n: usize, fs: f64) -> VibrationBatch {
-        let samples = (0..n)
-            .map(|i| {
-                let t = (k * n + i) as f64 / fs;
-                (0.01 * (2.0 * std::f64::consts::PI * 157.0 * t).sin()) as f32
-            })
-            .collect();
-        VibrationBatch {
-            header: Header::new(
-                Time::from_nanos(((k * n) as f64 / fs * 1e9).round() as i64),
-                "DE",
-            ),
-            sample_rate: fs,
-            unit: "g".into(),
-            samples,
-        }
-    }
-
-    #[test]
-    fn hops_are_stamped_in_data_time_and_staleness_follows_now() {
-        let settings = MonitorSettings {
-            use_model: false,
-            ..MonitorSettings::default()
-        };
-        let mut core = MonitorCore::new(settings, ExpectationCache::blocking()).unwrap();
-        let (fs, n) = (12_000.0, 1_000);
-        let speed = ShaftSpeed {
-            header: Header::default(),
-            rpm: 1797.0,
-        };
-        core.on_shaft_speed(&speed, 100.0);
-        let mut reports = Vec::new();
-        for k in 0..24 {
-            if let Some(out) = core.on_vibration(&batch(k, n, fs), 100.0 + k as f64 / 12.0, None) {
-                reports.push(out.severity);
-            }
-        }
-        // 2 s of data, 1 s window, 0.5 s hop: hops ending at 1.0, 1.5 and 2.0 s
-        let ends: Vec<f64> = reports
-            .iter()
-            .map(|r| r.header.stamp.to_seconds())
-            .collect();
-        assert_eq!(ends.len(), 3, "{ends:?}");
-        assert!(
-            (ends[0] - 1.0).abs() < 1e-3 && (ends[2] - 2.0).abs() < 1e-3,
-            "{ends:?}"
-        );
-        assert!(reports.iter().all(|r| r.shaft_rpm == 1797.0));
-        let fresh = core.diagnostics("m", Time::default(), 102.0);
-        assert_ne!(fresh.status[0].level, DiagnosticStatus::STALE);
-        let stale = core.diagnostics("m", Time::default(), 110.0);
-        assert_eq!(stale.status[0].level, DiagnosticStatus::STALE);
-        assert!(stale.status[0]
-            .message
-            .contains("no vibration and no shaft speed"));
-    }
-
-    /// The window of a channel follows its bearing: 1 s on the SKF-6205, 2 s on the
-    /// SKF-6203 (its race lines 0.053 f_r from the shaft harmonics), and /diagnostics
-    /// says which; a bearing change resizes the channels' windows.
-    #[test]
-    fn a_bearing_with_race_lines_near_shaft_harmonics_gets_a_longer_window() {
-        let settings = MonitorSettings {
-            use_model: false,
-            bearing: "SKF-6203".into(),
-            ..MonitorSettings::default()
-        };
-        let mut core = MonitorCore::new(settings.clone(), ExpectationCache::blocking()).unwrap();
-        let (fs, n) = (12_000.0, 1_000);
-        let speed = ShaftSpeed {
-            header: Header::default(),
-            rpm: 1797.0,
-        };
-        let mut ends = Vec::new();
-        for k in 0..36 {
-            let now_s = 100.0 + k as f64 / 12.0;
-            core.on_shaft_speed(&speed, now_s);
-            if let Some(out) = core.on_vibration(&batch(k, n, fs), now_s, None) {
-                ends.push(out.severity.header.stamp.to_seconds());
-            }
-        }
-        // 3 s of data, 2 s window, 0.5 s hop: hops ending at 2.0, 2.5 and 3.0 s
-        assert_eq!(ends.len(), 3, "{ends:?}");
-        assert!((ends[0] - 2.0).abs() < 1e-3, "{ends:?}");
-        let window = |core: &MonitorCore| {
-            let d = core.diagnostics("m", Time::default(), 103.0);
-            d.status[0]
-                .values
-                .iter()
-                .find(|kv| kv.key == "window_s")
-                .map(|kv| kv.value.clone())
-        };
-        assert_eq!(window(&core).as_deref(), Some("2.00"));
-        core.apply_settings(&MonitorSettings {
-            bearing: "SKF-6205".into(),
-            ..settings
-        });
-        assert_eq!(window(&core).as_deref(), Some("1.00"));
+        status
     }
 }

@@ -1,29 +1,92 @@
-//! The messages of one hop: FaultSeverity (the latched alarm, the model's expected lines
-//! and what was measured at them) and DiagnosticSpectrum (raw and accumulated envelope,
-//! the same lines marked).
+//! What one hop reports, as plain values: the fault report ([`HopReport`]: the latched
+//! alarm, the model's expected lines and what was measured at them) and the spectra
+//! ([`HopSpectrum`]: raw and accumulated envelope, the same lines marked). The node maps
+//! them one to one onto FaultSeverity and DiagnosticSpectrum (`ros::monitor_node::hop_messages`).
 
-use crate::bearing::{fault_frequencies, Bearing};
+use crate::bearing::{fault_frequencies, Bearing, FaultFrequencies};
 use crate::diagnosis::{Diagnosis, Fault, FaultFamily, Level};
 use crate::dsp::{amplitude_spectrum, tone_amplitudes, Spectrum, Window};
 use crate::model::expected_line_frequencies;
-use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity};
-use crate::ros::reports::MarkedLine;
 
 use super::expectations::{message_line_name, Prediction, HARMONICS, SIDEBANDS};
+use super::TrendUpdate;
+
+/// A marked line of a spectrum: its name (`BPFI`, `2xBPFI`, `BPFI-1xFR`) and frequency [Hz].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkedLine {
+    /// Line name.
+    pub name: String,
+    /// Line frequency [Hz].
+    pub hz: f64,
+}
+
+/// The fault report of one hop of one channel (FaultSeverity's fields).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HopReport {
+    /// The hop window's last sample [s] (the report's stamp).
+    pub end_s: f64,
+    /// The channel.
+    pub frame_id: String,
+    /// The monitored bearing.
+    pub bearing_id: String,
+    /// The hop's shaft speed [r/min].
+    pub shaft_rpm: f64,
+    /// The kinematic fault frequencies at that speed.
+    pub frequencies: FaultFrequencies,
+    /// The latched fault.
+    pub fault: Fault,
+    /// The verdict's confidence (0 when the latched fault is not the verdict's).
+    pub confidence: f64,
+    /// The verdict's severity index 0..1.
+    pub severity_index: f64,
+    /// The latched level (ISO zone and fault).
+    pub level: Level,
+    /// The verdict's equivalent defect [um]; NaN when not known.
+    pub equivalent_defect_um: f64,
+    /// Whether the severity is calibrated by the model.
+    pub calibrated: bool,
+    /// Overall velocity RMS [mm/s].
+    pub velocity_rms_mm_s: f64,
+    /// The ISO 10816-3 zone's name.
+    pub iso_zone: String,
+    /// The model's lines, predicted and measured.
+    pub lines: Vec<ReportLine>,
+}
+
+/// Which spectrum a [`HopSpectrum`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpectrumKind {
+    /// The hop block's amplitude spectrum.
+    Raw,
+    /// The (accumulated) envelope spectrum the verdict was decided on.
+    Envelope,
+}
+
+/// One published spectrum of a hop: decimated, with the lines marked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HopSpectrum {
+    pub kind: SpectrumKind,
+    pub spectrum: Spectrum,
+    pub marks: Vec<MarkedLine>,
+}
+
+/// Outputs of one hop.
+#[derive(Debug, Clone)]
+pub struct HopResult {
+    /// The fault report.
+    pub report: HopReport,
+    /// Raw and envelope spectra (empty when not published).
+    pub spectra: Vec<HopSpectrum>,
+    /// The speed estimated from the hop's vibration (`speed_estimate`) [r/min], when
+    /// estimated.
+    pub speed_estimate_rpm: Option<f64>,
+    /// The channel's trend point, when one fell due at this hop (`condition_trend`).
+    pub trend: Option<TrendUpdate>,
+}
 
 /// The wire name of a fault family (`FaultSeverity.fault`): [`Fault::name`].
 pub fn fault_name(f: Fault) -> &'static str {
     f.name()
-}
-
-/// The message's level byte.
-pub fn level_byte(l: Level) -> u8 {
-    match l {
-        Level::Ok => FaultSeverity::OK,
-        Level::Warn => FaultSeverity::WARN,
-        Level::Error => FaultSeverity::ERROR,
-    }
 }
 
 /// The level's name in texts.
@@ -118,25 +181,24 @@ pub fn decimate(s: &Spectrum, max_bins: usize) -> Spectrum {
 }
 
 /// The raw spectrum of `block` and the (accumulated) envelope spectrum of `d`, with the
-/// kinematic lines and the model's `lines` marked.
+/// kinematic lines of `report` and its model lines marked.
 pub fn spectra(
     block: &[f64],
     fs: f64,
     d: &Diagnosis,
-    header: Header,
-    report: &FaultSeverity,
-    lines: &[ReportLine],
+    report: &HopReport,
     max_bins: usize,
-) -> Vec<DiagnosticSpectrum> {
+) -> Vec<HopSpectrum> {
     let mut marks = vec![MarkedLine {
         name: "FR".into(),
         hz: report.shaft_rpm / 60.0,
     }];
+    let f = &report.frequencies;
     for (name, hz) in [
-        ("BPFI", report.bpfi_hz),
-        ("BPFO", report.bpfo_hz),
-        ("BSF", report.bsf_hz),
-        ("FTF", report.ftf_hz),
+        ("BPFI", f.bpfi_hz),
+        ("BPFO", f.bpfo_hz),
+        ("BSF", f.bsf_hz),
+        ("FTF", f.ftf_hz),
     ] {
         marks.push(MarkedLine {
             name: name.into(),
@@ -147,7 +209,7 @@ pub fn spectra(
             hz: 2.0 * hz,
         });
     }
-    for l in lines {
+    for l in &report.lines {
         if !marks.iter().any(|m| m.name == l.name) {
             marks.push(MarkedLine {
                 name: l.name.clone(),
@@ -157,19 +219,17 @@ pub fn spectra(
     }
     let mut out = Vec::new();
     if let Ok(raw) = amplitude_spectrum(block, fs, Window::Hann) {
-        out.push(DiagnosticSpectrum::from_spectrum(
-            header.clone(),
-            DiagnosticSpectrum::RAW,
-            &decimate(&raw, max_bins),
-            &marks,
-        ));
+        out.push(HopSpectrum {
+            kind: SpectrumKind::Raw,
+            spectrum: decimate(&raw, max_bins),
+            marks: marks.clone(),
+        });
     }
-    out.push(DiagnosticSpectrum::from_spectrum(
-        header,
-        DiagnosticSpectrum::ENVELOPE,
-        &decimate(&d.envelope_spectrum, max_bins),
-        &marks,
-    ));
+    out.push(HopSpectrum {
+        kind: SpectrumKind::Envelope,
+        spectrum: decimate(&d.envelope_spectrum, max_bins),
+        marks,
+    });
     out
 }
 

@@ -1,11 +1,86 @@
-//! The /diagnostics view of one channel: its DiagnosticStatus (level, message, the
-//! latched and accumulated verdicts, evidence, speed and input-quality key values) and
-//! its hop-latency figures.
+//! The /diagnostics view of one channel: its [`ChannelStatus`] (level, message, the
+//! latched and accumulated verdicts, evidence, speed and input-quality key values; the
+//! node sends it as a DiagnosticStatus) and its hop-latency figures.
 
-use super::analysis::{Channel, PROBLEM_HOLD_S};
+use super::Channel;
+use crate::diagnosis::Level;
 use crate::monitor::{InputQuality, ProblemLevel, TrendFeed};
-use crate::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use crate::trend::AlarmStage;
+
+/// Problems younger than this show in a channel's /diagnostics message and level [s]
+/// (older ones stay in the `input_*` counters).
+pub const PROBLEM_HOLD_S: f64 = 10.0;
+
+/// A status level, in the order of diagnostic_msgs/DiagnosticStatus (OK < WARN < ERROR
+/// < STALE): a floor raises a level with `max`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum StatusLevel {
+    Ok,
+    Warn,
+    Error,
+    /// An input stopped.
+    Stale,
+}
+
+impl From<Level> for StatusLevel {
+    fn from(l: Level) -> StatusLevel {
+        match l {
+            Level::Ok => StatusLevel::Ok,
+            Level::Warn => StatusLevel::Warn,
+            Level::Error => StatusLevel::Error,
+        }
+    }
+}
+
+impl From<ProblemLevel> for StatusLevel {
+    fn from(l: ProblemLevel) -> StatusLevel {
+        match l {
+            ProblemLevel::Warn => StatusLevel::Warn,
+            ProblemLevel::Error => StatusLevel::Error,
+        }
+    }
+}
+
+/// One channel's /diagnostics status (a DiagnosticStatus's fields).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelStatus {
+    pub level: StatusLevel,
+    /// The component's name (`<node>: <bearing>`; the node renames it per channel).
+    pub name: String,
+    pub message: String,
+    /// The channel's frame_id.
+    pub hardware_id: String,
+    /// Key values, in order.
+    pub values: Vec<(String, String)>,
+}
+
+impl ChannelStatus {
+    /// A status of `level` for the component `name`.
+    pub fn new(level: StatusLevel, name: &str, message: &str, hardware_id: &str) -> Self {
+        ChannelStatus {
+            level,
+            name: name.to_string(),
+            message: message.to_string(),
+            hardware_id: hardware_id.to_string(),
+            values: Vec::new(),
+        }
+    }
+
+    /// Adds the key-value pair `key` = `value`.
+    #[must_use]
+    pub fn with_value(mut self, key: &str, value: impl ToString) -> Self {
+        self.values.push((key.to_string(), value.to_string()));
+        self
+    }
+
+    /// The value of `key`, if present.
+    pub fn value(&self, key: &str) -> Option<&str> {
+        self.values
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+}
 
 impl Channel {
     /// p50 / p99 / max hop latency [ms].
@@ -28,24 +103,18 @@ impl Channel {
         stale: Option<&str>,
         shared: &InputQuality,
         now_s: f64,
-    ) -> DiagnosticStatus {
+    ) -> ChannelStatus {
         let mut quality = self.quality.clone();
         quality.merge(shared);
         let (level, message) = match (stale, &self.last) {
-            (Some(why), _) => (DiagnosticStatus::STALE, why.to_string()),
-            (None, None) => (
-                DiagnosticStatus::OK,
-                "waiting for the first full window".into(),
-            ),
-            (None, Some(r)) => (r.level, r.message.clone()),
+            (Some(why), _) => (StatusLevel::Stale, why.to_string()),
+            (None, None) => (StatusLevel::Ok, "waiting for the first full window".into()),
+            (None, Some(r)) => (StatusLevel::from(r.level), r.message.clone()),
         };
         let (level, message) = match quality.recent(now_s, PROBLEM_HOLD_S) {
             Some((worst, problems)) => {
-                let floor = match worst {
-                    ProblemLevel::Warn => DiagnosticStatus::WARN,
-                    ProblemLevel::Error => DiagnosticStatus::ERROR,
-                };
-                let level = if level == DiagnosticStatus::STALE {
+                let floor = StatusLevel::from(worst);
+                let level = if level == StatusLevel::Stale {
                     level
                 } else {
                     level.max(floor)
@@ -55,24 +124,24 @@ impl Channel {
             None => (level, message),
         };
         let (level, message) = match self.failures.status(now_s, PROBLEM_HOLD_S) {
-            Some((floor, failed)) if level != DiagnosticStatus::STALE => {
-                (level.max(floor), format!("{failed} | {message}"))
+            Some((floor, failed)) if level != StatusLevel::Stale => {
+                (level.max(floor.into()), format!("{failed} | {message}"))
             }
             _ => (level, message),
         };
         let (level, message) = match self.trend.as_ref().map(|t| t.stage()) {
-            Some(AlarmStage::Alert) if level != DiagnosticStatus::STALE => (
-                level.max(DiagnosticStatus::WARN),
+            Some(AlarmStage::Alert) if level != StatusLevel::Stale => (
+                level.max(StatusLevel::Warn),
                 format!("trend: alert (a significant change from the baseline) | {message}"),
             ),
-            Some(AlarmStage::Danger) if level != DiagnosticStatus::STALE => (
-                level.max(DiagnosticStatus::ERROR),
+            Some(AlarmStage::Danger) if level != StatusLevel::Stale => (
+                level.max(StatusLevel::Error),
                 format!("trend: danger (failure is near) | {message}"),
             ),
             _ => (level, message),
         };
         let r = self.last.as_ref();
-        let mut s = DiagnosticStatus::new(level, name, &message, &self.frame_id)
+        let mut s = ChannelStatus::new(level, name, &message, &self.frame_id)
             .with_value("fault", r.map_or("none", |r| r.fault))
             .with_value("evidence_fault", r.map_or("none", |r| r.evidence_fault))
             .with_value(
@@ -133,7 +202,7 @@ impl Channel {
 /// (s; "nan" where not known), `trend_baseline` (learning n/N points, learned, frozen),
 /// `trend_points` made since the start, `trend_resumed`, `trend_interval_s`, and when
 /// they happened `trend_clock_restarts` and `trend_last_error`.
-fn trend_values(s: DiagnosticStatus, t: &TrendFeed) -> DiagnosticStatus {
+fn trend_values(s: ChannelStatus, t: &TrendFeed) -> ChannelStatus {
     let p = t.last.as_ref();
     let f = |v: Option<f64>| v.map_or("nan".to_string(), |v| format!("{v:.0}"));
     let st = t.engine().state();

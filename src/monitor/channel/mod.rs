@@ -1,6 +1,7 @@
 //! One vibration channel of the monitor: its rolling window, the evidence accumulated
-//! over hops, the alarm with hysteresis, and the messages built from it (FaultSeverity,
-//! DiagnosticSpectrum; its DiagnosticStatus: `channel_status`).
+//! over hops, the alarm with hysteresis ([`verdict`]), the reports of its hops
+//! ([`HopResult`]), its /diagnostics status ([`status`]) and the speed of its hops
+//! ([`speed`], [`speed_estimator`]).
 //!
 //! Each hop: the block's per-path envelope spectra feed the channel's [`Evidence`]
 //! (orders of the shaft speed, forgetting time `evidence_time_s`; a speed or load jump
@@ -18,27 +19,26 @@
 
 use std::time::Instant;
 
-use crate::bearing::{fault_frequencies, Bearing};
+pub mod speed;
+pub mod speed_estimator;
+pub mod status;
+pub mod verdict;
+
+use crate::bearing::Bearing;
 use crate::diagnosis::evidence::{Evidence, Restart};
-use crate::diagnosis::levels::iso_index;
-use crate::diagnosis::severity::level_of;
-use crate::diagnosis::{self, AnalysisConfig, Diagnosis, Fault, Level, Unit};
+use crate::diagnosis::{self, AnalysisConfig, Fault, Level, Unit};
+use crate::monitor::expectations::ExpectationCache;
+use crate::monitor::failures::AnalysisFailures;
+use crate::monitor::hop_report::{inner_race_slip, model_lines, spectra, HopResult};
+use crate::monitor::settings::MonitorSettings;
 use crate::monitor::{
     continuity_problem, Continuity, InputQuality, Latch, LongBlock, LongDiagnoser, LongSlot,
-    LongVerdicts, RollingWindow, SpeedTrack, TrendFeed, TrendUpdate, WindowConfig,
+    LongVerdicts, RollingWindow, SpeedTrack, TrendFeed, WindowConfig,
 };
-use crate::ros::diagnostics::AnalysisFailures;
-use crate::ros::messages::builtin_interfaces::Time;
-use crate::ros::messages::std_msgs::Header;
-use crate::ros::messages::{DiagnosticSpectrum, FaultSeverity, ShaftSpeed};
-use crate::ros::reports::MarkedLine;
 
-use super::expectations::ExpectationCache;
-use super::hop_report::{
-    fault_name, inner_race_slip, level_byte, level_text, model_lines, spectra,
-};
-use super::hop_speed::{ChannelSpeed, HopSkipped};
-use super::params::MonitorSettings;
+pub use speed::{ChannelSpeed, HopSignal, HopSkipped};
+pub use status::{ChannelStatus, StatusLevel, PROBLEM_HOLD_S};
+pub use verdict::LastResult;
 
 /// Slip searched around the kinematic fault lines (the library's default is 3 %): the
 /// monitor measures the speed on every hop, so the slip is the bearing's own (1-2 %);
@@ -66,47 +66,6 @@ fn monitor_config(settings: &MonitorSettings, window_s: f64) -> AnalysisConfig {
         speed_refine_range: 0.0,
         ..AnalysisConfig::default()
     }
-}
-
-/// The latest result of a channel, for /diagnostics.
-#[derive(Debug, Clone)]
-pub struct LastResult {
-    /// Latched fault family name (the alarm).
-    pub fault: &'static str,
-    /// The accumulated evidence's verdict this hop.
-    pub evidence_fault: &'static str,
-    /// Confidence 0..1 (of the accumulated verdict).
-    pub confidence: f64,
-    /// Severity index 0..1.
-    pub severity: f64,
-    /// Latched OK / WARN / ERROR.
-    pub level: u8,
-    /// Shaft speed used [r/min].
-    pub rpm: f64,
-    /// Kinematic BPFI at that speed [Hz].
-    pub bpfi_hz: f64,
-    /// The status text: level, overall velocity and ISO zone, fault and why.
-    pub message: String,
-    /// Whether the model's prediction was used.
-    pub model_used: bool,
-    /// Effective number of averaged spectra, and the evidence's age [s].
-    pub averages: f64,
-    pub evidence_age_s: f64,
-    /// The long block's verdict in force, and that block's length [s] (0: none yet).
-    pub long_block_fault: &'static str,
-    pub long_block_s: f64,
-}
-
-/// Outputs of one hop.
-pub struct HopOutput {
-    /// The fault report.
-    pub severity: FaultSeverity,
-    /// Raw and envelope spectra (empty when not published).
-    pub spectra: Vec<DiagnosticSpectrum>,
-    /// The speed estimated from the hop's vibration (`speed_estimate`), when estimated.
-    pub speed_estimate: Option<ShaftSpeed>,
-    /// The channel's trend point, when one fell due at this hop (`condition_trend`).
-    pub trend: Option<TrendUpdate>,
 }
 
 /// A vibration channel (`frame_id`).
@@ -145,10 +104,6 @@ pub struct Channel {
     /// [`Channel::set_trend`]).
     pub trend: Option<TrendFeed>,
 }
-
-/// Problems younger than this show in a channel's /diagnostics message and level [s]
-/// (older ones stay in the `input_*` counters).
-pub const PROBLEM_HOLD_S: f64 = 10.0;
 
 impl Channel {
     /// A new channel with `window_s` windows every `hop_s` whose first hop waits
@@ -239,7 +194,7 @@ impl Channel {
 
     /// Appends a batch (samples in m/s^2, first at `stamp_s`); when a hop is due, runs
     /// the diagnosis at the speed of `speed` (None: stale; see [`ChannelSpeed::hop`]) and
-    /// returns the messages to publish. `arrived` (wall-clock
+    /// returns what it reports. `arrived` (wall-clock
     /// arrival of the batch) feeds the hop-latency figures; `None` records none (replay).
     /// Stream problems (gap, rate change, duplicate or out-of-order stamp) and a due hop
     /// without a fresh speed are counted in `quality` at `now_s`.
@@ -256,7 +211,7 @@ impl Channel {
         settings: &MonitorSettings,
         cache: &ExpectationCache,
         long: &LongDiagnoser,
-    ) -> Option<HopOutput> {
+    ) -> Option<HopResult> {
         let appended = self.window.push(stamp_s, rate_hz, samples);
         if let Some(problem) = continuity_problem(&appended, rate_hz) {
             self.quality.record(problem, now_s);
@@ -346,7 +301,6 @@ impl Channel {
             expectation,
         );
         self.hops += 1;
-        let header = Header::new(Time::from_nanos((end_s * 1e9) as i64), &self.frame_id);
         let verdict = self.long_verdicts.in_force().map(|v| &v.diagnosis);
         let defect_m = verdict
             .unwrap_or(&d)
@@ -363,20 +317,13 @@ impl Channel {
             fs,
             inner_race_slip(&d),
         );
-        let mut severity = self.report(&d, header.clone(), bearing, rpm, settings);
-        for l in &lines {
-            let line = MarkedLine {
-                name: l.name.clone(),
-                hz: l.hz,
-            };
-            severity.push_line(&line, l.expected, l.measured);
-        }
+        let mut report = self.report(&d, end_s, bearing, rpm, settings);
+        report.lines = lines;
         if let Some(last) = self.last.as_mut() {
             last.model_used = prediction.is_some();
         }
         let spectra = if settings.publish_spectrum {
-            let max_bins = settings.spectrum_max_bins;
-            spectra(&block, fs, &d, header.clone(), &severity, &lines, max_bins)
+            spectra(&block, fs, &d, &report, settings.spectrum_max_bins)
         } else {
             Vec::new()
         };
@@ -393,114 +340,11 @@ impl Channel {
                 self.latencies_ms.drain(..5_000);
             }
         }
-        let speed_estimate = self.speed.estimate_message(header.stamp, &self.frame_id);
-        Some(HopOutput {
-            severity,
+        Some(HopResult {
+            report,
             spectra,
-            speed_estimate,
+            speed_estimate_rpm: self.speed.estimate_rpm,
             trend,
         })
-    }
-
-    /// The FaultSeverity of the hop `d`: the latched fault and level (hysteresis on the
-    /// verdict in force, the long block's once it has one, else the accumulated
-    /// evidence's, and on the ISO level of the hop), the verdict's confidence and severity.
-    fn report(
-        &mut self,
-        d: &Diagnosis,
-        header: Header,
-        bearing: &Bearing,
-        rpm: f64,
-        settings: &MonitorSettings,
-    ) -> FaultSeverity {
-        // taken out for the call (a Diagnosis holds spectra: not cloned every hop)
-        let long = std::mem::take(&mut self.long_verdicts);
-        let m = self.report_with(d, &long, header, bearing, rpm, settings);
-        self.long_verdicts = long;
-        m
-    }
-
-    fn report_with(
-        &mut self,
-        d: &Diagnosis,
-        long: &LongVerdicts,
-        header: Header,
-        bearing: &Bearing,
-        rpm: f64,
-        settings: &MonitorSettings,
-    ) -> FaultSeverity {
-        let h = settings.hysteresis();
-        let v = long.in_force().map_or(d, |l| &l.diagnosis);
-        let fault = *self.fault_alarm.update(v.fault, v.fault == Fault::None, h);
-        let config = AnalysisConfig::default();
-        let iso_seen = level_of(iso_index(
-            d.velocity_rms_mm_s,
-            config.machine_group,
-            config.support,
-        ));
-        let lowering = iso_seen < *self.iso_alarm.state();
-        let iso_level = *self.iso_alarm.update(iso_seen, lowering, h);
-        let fault_level = match fault {
-            Fault::None => Level::Ok,
-            f if f == v.fault => v.severity.level.max(Level::Warn),
-            _ => Level::Warn,
-        };
-        let level = iso_level.max(fault_level);
-        let f = fault_frequencies(bearing, rpm / 60.0);
-        let mut m = FaultSeverity::kinematics(header, &bearing.id, rpm, &f);
-        m.fault = fault_name(fault).to_string();
-        m.confidence = if fault == v.fault { v.confidence } else { 0.0 };
-        m.severity_index = v.severity.index;
-        m.level = level_byte(level);
-        // not known (no fault latched, or not the verdict's): NaN, never a stand-in 0
-        m.equivalent_defect_um = match (fault, v.severity.equivalent_defect_um) {
-            (Fault::None, _) => f64::NAN,
-            (f, Some(um)) if f == v.fault => um,
-            _ => f64::NAN,
-        };
-        m.calibrated = v.severity.calibrated;
-        m.velocity_rms_mm_s = d.velocity_rms_mm_s;
-        m.iso_zone = format!("{:?}", d.iso_zone);
-        let verdict = match fault {
-            Fault::None => "no bearing fault found".to_string(),
-            f => format!("{} (confidence {:.2})", fault_name(f), m.confidence),
-        };
-        let averages = self.evidence.averages();
-        let long_text = match long.latched() {
-            Some(l) => format!(
-                "long block: {:.1} s diagnosed, {}: {}",
-                l.len_s,
-                fault_name(l.diagnosis.fault),
-                l.diagnosis.reason
-            ),
-            None => format!("long block: {:.1} s, not yet diagnosed", self.long.len_s()),
-        };
-        let message = format!(
-            "level {}: overall velocity {:.1} mm/s, ISO zone {}; {verdict} [{long_text}] [evidence: {:.0} averages over {:.0} s: {}]",
-            level_text(level),
-            d.velocity_rms_mm_s,
-            m.iso_zone,
-            averages,
-            self.evidence.age_s(),
-            d.reason
-        );
-        self.last = Some(LastResult {
-            fault: fault_name(fault),
-            evidence_fault: fault_name(d.fault),
-            confidence: m.confidence,
-            severity: d.severity.index,
-            level: m.level,
-            rpm,
-            bpfi_hz: f.bpfi_hz,
-            message,
-            model_used: false,
-            averages,
-            evidence_age_s: self.evidence.age_s(),
-            long_block_fault: long
-                .latched()
-                .map_or("none", |l| fault_name(l.diagnosis.fault)),
-            long_block_s: long.latched().map_or(0.0, |l| l.len_s),
-        });
-        m
     }
 }
