@@ -2,7 +2,7 @@
 //!
 //! Feeds channels of simulated 25.6 kHz vibration (reduced model + housing + noise, as
 //! bearing_sim publishes) as VibrationBatch messages through the live monitor's analysis
-//! pool (`ros::monitor_node::pool::AnalysisPool`: bounded queues, one MonitorCore per
+//! pool (`ros::monitor_node::pool::AnalysisPool`: bounded queues, one MessageMonitor per
 //! worker thread, diagnosis on each hop, FaultSeverity and both DiagnosticSpectrum
 //! messages built), for each analysis-thread count in BENCH_THREADS (default "1,2"):
 //!
@@ -28,13 +28,13 @@ use std::time::{Duration, Instant};
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::model::Simulation;
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::monitor::{hop_stagger, RollingWindow, WindowConfig};
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{ShaftSpeed, VibrationBatch};
 use bearing_monitor::ros::monitor_node::clock::MonitorClock;
-use bearing_monitor::monitor::ExpectationCache;
-use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::monitor_node::pool::{AnalysisPool, HopSink, Input};
 use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;

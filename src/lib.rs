@@ -2,7 +2,8 @@
 //!
 //! The functional core (no ROS, no async, no I/O): [`bearing`] (geometry, catalog,
 //! kinematics), [`model`] (the Lagrangian defect model and its integrators), [`dsp`]
-//! (spectra, envelope, kurtogram) and [`diagnosis`] (fault families, severity).
+//! (spectra, envelope, kurtogram), [`diagnosis`] (fault families, severity), [`monitor`]
+//! (the condition monitor's logic: channels, hops, alarms, its settings) and [`trend`].
 //! The imperative shells are [`io`] (recording readers) and the binaries.
 //! See ARCHITECTURE.md for the codemap and the data flow.
 

@@ -5,12 +5,12 @@
 mod common;
 
 use bearing_monitor::cli::bag::{write, WriteArgs};
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::bag::{cdr, Bag, BagError, BagWriter, OfferedQos};
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
-use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::replay::{replay, InputTopics, ReplayOutput};
 use bearing_monitor::ros::reports::fault_severity_json;
 use proptest::prelude::*;

@@ -23,13 +23,13 @@ mod common;
 
 use std::sync::OnceLock;
 
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{ShaftSpeed, TachometerPulses, VibrationBatch};
 use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
-use bearing_monitor::monitor::ExpectationCache;
-use bearing_monitor::monitor::MonitorSettings;
 use common::run_up::{run_up_rpm, simulate_run_up, FS};
 
 const BATCH: usize = 2560;

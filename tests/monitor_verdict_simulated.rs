@@ -6,13 +6,13 @@
 
 use bearing_monitor::bearing::Catalog;
 use bearing_monitor::model::{DefectSpec, Simulation};
+use bearing_monitor::monitor::ExpectationCache;
+use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
 use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
 use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
-use bearing_monitor::monitor::ExpectationCache;
-use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
 use bearing_monitor::ros::sim_node::profile::SpeedProfile;

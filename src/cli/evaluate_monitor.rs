@@ -14,12 +14,12 @@ use crate::evaluation::monitor_board::{MonitorBoard, MonitorCaseResult};
 use crate::evaluation::scoreboard::{TRUTH_ROWS, VERDICT_COLUMNS};
 use crate::evaluation::{Case, CaseKind, Scoreboard};
 use crate::io::read_recording;
+use crate::monitor::ExpectationCache;
+use crate::monitor::MonitorSettings;
 use crate::ros::messages::builtin_interfaces::Time;
 use crate::ros::messages::std_msgs::Header;
 use crate::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
 use crate::ros::monitor_node::message_monitor::MessageMonitor;
-use crate::monitor::ExpectationCache;
-use crate::monitor::MonitorSettings;
 
 use super::evaluate::{evaluate, map_on_threads};
 use super::replay::settings_of;

@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 
+use crate::monitor::MonitorSettings;
 use crate::ros::args::{parse_ros_args, RosArgs};
 use crate::ros::bag::Bag;
 use crate::ros::messages::FaultSeverity;
-use crate::monitor::MonitorSettings;
 use crate::ros::monitor_node::params::{declared, validate};
 use crate::ros::node::NodeSetup;
 use crate::ros::replay::{replay, InputTopics, OutputRecorder, ReplayOutput};

@@ -38,8 +38,8 @@ pub use inputs::{
 pub use long_block::{LongBlock, LongBlockConfig, LongBlockJob};
 pub use long_diagnosis::{LongDiagnoser, LongResult, LongSlot};
 pub use long_verdicts::{LongVerdict, LongVerdicts};
-pub use settings::{MonitorSettings, SpeedInput};
 pub use problems::{InputProblem, InputQuality, ProblemKind, ProblemLevel, ProblemRecord};
+pub use settings::{MonitorSettings, SpeedInput};
 pub use speed_track::{NoProfile, SpeedTrack};
 pub use trend_feed::{TrendFeed, TrendResume, TrendUpdate};
 pub use window::{hop_stagger, BatchRejected, Continuity, RollingWindow, WindowConfig};

@@ -2,6 +2,9 @@
 //! the bag's time as the monitor's clock. No DDS, no threads (model predictions are
 //! computed in place): the same bag and settings give the same outputs on every run.
 
+use crate::monitor::ExpectationCache;
+use crate::monitor::MonitorSettings;
+use crate::monitor::SpeedInput;
 use crate::monitor::TrendUpdate;
 use crate::ros::bag::{Bag, BagError, BagWriter, OfferedQos};
 use crate::ros::diagnostics::DIAGNOSTICS_TOPIC;
@@ -13,9 +16,6 @@ use crate::ros::messages::{
     ConditionTrend, DiagnosticSpectrum, FaultSeverity, ShaftSpeed, TachometerPulses, VibrationBatch,
 };
 use crate::ros::monitor_node::message_monitor::MessageMonitor;
-use crate::monitor::ExpectationCache;
-use crate::monitor::MonitorSettings;
-use crate::monitor::SpeedInput;
 use crate::ros::monitor_node::speed_sources;
 
 /// The bag topics the monitor reads.

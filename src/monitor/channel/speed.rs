@@ -15,8 +15,8 @@
 
 use crate::diagnosis::resample_for_orders;
 use crate::dsp::order_tracking::SpeedProfile;
-use crate::monitor::{InputProblem, NoProfile, SpeedTrack};
 use crate::monitor::settings::{MonitorSettings, SpeedInput};
+use crate::monitor::{InputProblem, NoProfile, SpeedTrack};
 
 use super::speed_estimator::{SpeedEstimator, SPAN_S};
 

@@ -116,13 +116,9 @@ impl MessageMonitor {
     pub fn on_imu(&mut self, m: &Imu, now_s: f64, arrived: Option<Instant>) -> Option<HopOutput> {
         let a = &m.linear_acceleration;
         let stamp_s = m.header.stamp.to_seconds();
-        let out = self.core.on_imu(
-            &m.header.frame_id,
-            stamp_s,
-            (a.x, a.y, a.z),
-            now_s,
-            arrived,
-        )?;
+        let out = self
+            .core
+            .on_imu(&m.header.frame_id, stamp_s, (a.x, a.y, a.z), now_s, arrived)?;
         Some(hop_messages::hop_output(out))
     }
 
@@ -155,9 +151,7 @@ impl MessageMonitor {
     /// profile from them); the speed of the newest intervals is checked as a ShaftSpeed.
     pub fn on_tacho(&mut self, m: &TachometerPulses, now_s: f64) {
         match pulse_times_s(m) {
-            Ok(times) => self
-                .core
-                .on_pulses(&times, m.pulses_per_revolution, now_s),
+            Ok(times) => self.core.on_pulses(&times, m.pulses_per_revolution, now_s),
             Err(problem) => self.core.on_unreadable_speed(problem, now_s),
         }
     }

@@ -41,7 +41,10 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
     let int = |n: usize| Integer(n as i64);
     vec![
         ("bearing", Str(d.bearing)),
-        ("bearing_geometry", ParameterValue::DoubleArray(d.bearing_geometry)),
+        (
+            "bearing_geometry",
+            ParameterValue::DoubleArray(d.bearing_geometry),
+        ),
         ("window_s", Double(d.window_s)),
         ("window_max_s", Double(d.window_max_s)),
         ("hop_s", Double(d.hop_s)),
@@ -56,7 +59,10 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("nominal_rpm", Double(d.nominal_rpm)),
         ("speed_search_fraction", Double(d.speed_search_fraction)),
         ("order_tracking", Str(d.order_tracking)),
-        ("order_tracking_speed_change", Double(d.order_tracking_speed_change)),
+        (
+            "order_tracking_speed_change",
+            Double(d.order_tracking_speed_change),
+        ),
         ("load_n", Double(d.load_n)),
         ("use_model", Boolean(d.use_model)),
         ("model_speed_bin_rpm", Double(d.model_speed_bin_rpm)),
