@@ -2,10 +2,15 @@
 //! speed and load bin and computed on a worker thread, so that a speed change never
 //! stalls the subscriptions: until a bin is ready the diagnosis runs with the kinematic
 //! expectation only (no defect curve) and the reports carry no predicted amplitudes (NaN).
+//!
+//! A prediction is a pure function of the bearing's geometry, the bin's centre speed and
+//! load and the sample rate (its key here, all four). The blocking caches of one process
+//! (replay, `bearing evaluate --monitor`: many records at the same few speeds) share one
+//! store, so that a bin is simulated once per process, not once per record.
 
 use std::collections::{HashMap, HashSet};
 use std::sync::mpsc::{channel, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::bearing::Bearing;
 pub use crate::diagnosis::prediction::{
@@ -22,11 +27,34 @@ struct Request {
     sample_rate_hz: f64,
 }
 
+/// What a prediction depends on: the bearing (its whole definition, not only its id: a
+/// parameter file may define an id again), the bin, and the sample rate's bits.
+#[derive(Clone, PartialEq, Eq, Hash)]
+struct Key {
+    bearing: String,
+    bin: OperatingBin,
+    sample_rate_bits: u64,
+}
+
+impl Key {
+    fn of(bearing: &Bearing, bin: OperatingBin, sample_rate_hz: f64) -> Key {
+        Key {
+            bearing: format!("{bearing:?}"),
+            bin,
+            sample_rate_bits: sample_rate_hz.to_bits(),
+        }
+    }
+}
+
+/// At most this many bins are kept by the process-wide store of the blocking caches
+/// (each a few kB); when full it starts again empty.
+const SHARED_BINS_MAX: usize = 1024;
+
 #[derive(Default)]
 struct CacheState {
-    ready: HashMap<(String, OperatingBin), Prediction>,
-    pending: HashSet<(String, OperatingBin)>,
-    failed: HashSet<(String, OperatingBin)>,
+    ready: HashMap<Key, Prediction>,
+    pending: HashSet<Key>,
+    failed: HashSet<Key>,
 }
 
 /// The cache and its worker thread (or none: [`ExpectationCache::blocking`]).
@@ -47,7 +75,7 @@ impl ExpectationCache {
             .name("model-predictions".into())
             .spawn(move || {
                 for r in rx {
-                    let key = (r.bearing.id.clone(), r.bin);
+                    let key = Key::of(&r.bearing, r.bin, r.sample_rate_hz);
                     let result = predict(&r.bearing, r.rpm, r.load_n, r.sample_rate_hz);
                     if let Ok(mut s) = worker_state.lock() {
                         s.pending.remove(&key);
@@ -70,11 +98,13 @@ impl ExpectationCache {
         }
     }
 
-    /// A cache without a worker: a missing bin is predicted at once, in the caller
-    /// (offline replay: deterministic, every hop sees the model's curve).
+    /// Predictions computed in the caller, in the process-wide store every blocking
+    /// cache shares (see the module's note): results do not depend on timing, and a bin
+    /// is simulated once per process.
     pub fn blocking() -> ExpectationCache {
+        static SHARED: OnceLock<Arc<Mutex<CacheState>>> = OnceLock::new();
         ExpectationCache {
-            state: Arc::new(Mutex::new(CacheState::default())),
+            state: Arc::clone(SHARED.get_or_init(Default::default)),
             requests: None,
         }
     }
@@ -90,7 +120,7 @@ impl ExpectationCache {
         (rpm_step, load_step): (f64, f64),
     ) -> Option<Prediction> {
         let bin = OperatingBin::of(rpm, load_n, rpm_step, load_step);
-        let key = (bearing.id.clone(), bin);
+        let key = Key::of(bearing, bin, sample_rate_hz);
         let mut s = self.state.lock().ok()?;
         if let Some(e) = s.ready.get(&key) {
             return Some(e.clone());
@@ -98,7 +128,17 @@ impl ExpectationCache {
         if bin.speed > 0 && !s.pending.contains(&key) && !s.failed.contains(&key) {
             let (rpm, load_n) = bin.centre(rpm_step, load_step);
             let Some(requests) = &self.requests else {
-                return match predict(bearing, rpm, load_n, sample_rate_hz) {
+                // computed without the lock: the other users of the store (replays on
+                // other threads) go on meanwhile; two that want the same bin at once
+                // both compute it, to the same result
+                drop(s);
+                let result = predict(bearing, rpm, load_n, sample_rate_hz);
+                let mut s = self.state.lock().ok()?;
+                if s.ready.len() + s.failed.len() >= SHARED_BINS_MAX {
+                    s.ready.clear();
+                    s.failed.clear();
+                }
+                return match result {
                     Ok(e) => {
                         s.ready.insert(key, e.clone());
                         Some(e)
@@ -154,5 +194,40 @@ mod tests {
         let large = e.defect_curve.defect_for_amplitude(1.0).unwrap();
         assert!(large > small);
         assert_eq!(cache.ready_bins(), 1);
+    }
+
+    #[test]
+    fn blocking_caches_share_a_bin_and_tell_sample_rates_and_bearings_apart() {
+        let catalog = Catalog::builtin();
+        let bearing = catalog.get("SKF-6205").unwrap();
+        // a bin no other test asks for (the store is the process's)
+        let steps = (30.0, 25.0);
+        let first = ExpectationCache::blocking()
+            .get_or_request(bearing, 1377.0, 50.0, 12_000.0, steps)
+            .unwrap();
+        let again = ExpectationCache::blocking()
+            .get_or_request(bearing, 1383.0, 50.0, 12_000.0, steps)
+            .unwrap();
+        assert_eq!(first, again, "the same bin from another blocking cache");
+        let other_rate = ExpectationCache::blocking()
+            .get_or_request(bearing, 1377.0, 50.0, 48_000.0, steps)
+            .unwrap();
+        assert_eq!(
+            other_rate,
+            predict(bearing, 1380.0, 50.0, 48_000.0).unwrap()
+        );
+        assert_ne!(
+            other_rate, first,
+            "another sample rate is another prediction"
+        );
+        let mut renamed = catalog.get("SKF-6203").unwrap().clone();
+        renamed.id = bearing.id.clone();
+        let other_bearing = ExpectationCache::blocking()
+            .get_or_request(&renamed, 1377.0, 50.0, 12_000.0, steps)
+            .unwrap();
+        assert_ne!(
+            other_bearing.lines, first.lines,
+            "another geometry under the same id is another prediction"
+        );
     }
 }
