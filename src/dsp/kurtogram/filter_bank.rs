@@ -131,19 +131,79 @@ impl Polyphase {
         }
     }
 
-    /// [`Self::filter_with`] compiled for AVX2 + FMA. Safety: the CPU must have both.
+    /// [`Self::filter_with`] in AVX2 + FMA vectors: the same sums in the same order per
+    /// output (so the same results as the FMA build of the portable loop, to the bit),
+    /// `LANES` outputs in two registers per sum. Safety: the CPU must have both.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn filter_avx2_fma(&self, taps: &[Complex64], y_re: &mut [f64], y_im: &mut [f64]) {
-        if self.real {
-            self.filter_with::<true, true>(taps, y_re, y_im);
-        } else {
-            self.filter_with::<true, false>(taps, y_re, y_im);
+        use std::arch::x86_64::{
+            _mm256_add_pd, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd,
+            _mm256_storeu_pd, _mm256_sub_pd,
+        };
+        const _: () = assert!(LANES == 8, "two registers of four lanes per sum");
+        let (plan, count) = self.tap_plan(taps);
+        let plan = &plan[..count];
+        let m_total = self.outputs.min(y_re.len()).min(y_im.len());
+        let mut m = 0;
+        while m < m_total {
+            let zero = _mm256_setzero_pd();
+            let (mut rr, mut ii, mut ri, mut ir) = ([zero; 2], [zero; 2], [zero; 2], [zero; 2]);
+            for &(r, off, cr, ci) in plan {
+                let at = off + m;
+                let (Some(pr), Some(pi)) = (
+                    self.re[r].get(at..at + LANES),
+                    self.im[r].get(at..at + LANES),
+                ) else {
+                    continue; // unreachable: the components are padded by LANES
+                };
+                let (cr, ci) = (_mm256_set1_pd(cr), _mm256_set1_pd(ci));
+                for h in 0..2 {
+                    // SAFETY: `pr` and `pi` hold LANES = 8 values, lanes 4 h .. 4 h + 3
+                    let xr = unsafe { _mm256_loadu_pd(pr.as_ptr().add(4 * h)) };
+                    rr[h] = _mm256_fmadd_pd(cr, xr, rr[h]);
+                    ir[h] = _mm256_fmadd_pd(ci, xr, ir[h]);
+                    if !self.real {
+                        // SAFETY: as above
+                        let xi = unsafe { _mm256_loadu_pd(pi.as_ptr().add(4 * h)) };
+                        ii[h] = _mm256_fmadd_pd(ci, xi, ii[h]);
+                        ri[h] = _mm256_fmadd_pd(cr, xi, ri[h]);
+                    }
+                }
+            }
+            let (mut ar, mut ai) = ([0.0; LANES], [0.0; LANES]);
+            for h in 0..2 {
+                // SAFETY: `ar` and `ai` hold LANES = 8 values, lanes 4 h .. 4 h + 3
+                unsafe {
+                    _mm256_storeu_pd(ar.as_mut_ptr().add(4 * h), _mm256_sub_pd(rr[h], ii[h]));
+                    _mm256_storeu_pd(ai.as_mut_ptr().add(4 * h), _mm256_add_pd(ri[h], ir[h]));
+                }
+            }
+            let n = LANES.min(m_total - m);
+            y_re[m..m + n].copy_from_slice(&ar[..n]);
+            y_im[m..m + n].copy_from_slice(&ai[..n]);
+            m += LANES;
         }
     }
 
+    /// Per tap: its polyphase component, the offset of output 0 in it, and the tap; and
+    /// the number of taps used (at most [`MAX_TAPS`]).
+    #[allow(clippy::type_complexity)]
+    fn tap_plan(&self, taps: &[Complex64]) -> ([(usize, usize, f64, f64); MAX_TAPS], usize) {
+        let d = self.d as isize;
+        let mut plan = [(0usize, 0usize, 0.0f64, 0.0f64); MAX_TAPS];
+        let count = taps.len().min(MAX_TAPS);
+        for (k, (slot, t)) in plan.iter_mut().zip(taps).enumerate() {
+            let s = d - 1 - k as isize;
+            let (q, r) = (s.div_euclid(d), s.rem_euclid(d) as usize);
+            *slot = (r, (q + self.pad as isize) as usize, t.re, t.im);
+        }
+        (plan, count)
+    }
+
     /// The filter loop: `LANES` outputs at a time accumulated in registers over all
-    /// taps (vectorises); `FMA` uses fused multiply-adds, `REAL` skips the zero
+    /// taps (the portable build; `FMA` uses fused multiply-adds, as the vector build
+    /// does), `REAL` skips the zero
     /// imaginary part of a real input.
     #[inline(always)]
     fn filter_with<const FMA: bool, const REAL: bool>(
@@ -152,16 +212,8 @@ impl Polyphase {
         y_re: &mut [f64],
         y_im: &mut [f64],
     ) {
-        let d = self.d as isize;
         let m_total = self.outputs.min(y_re.len()).min(y_im.len());
-        // per tap: polyphase component and offset of output 0
-        let mut plan = [(0usize, 0usize, 0.0f64, 0.0f64); MAX_TAPS];
-        let count = taps.len().min(MAX_TAPS);
-        for (k, (slot, t)) in plan.iter_mut().zip(taps).enumerate() {
-            let s = d - 1 - k as isize;
-            let (q, r) = (s.div_euclid(d), s.rem_euclid(d) as usize);
-            *slot = (r, (q + self.pad as isize) as usize, t.re, t.im);
-        }
+        let (plan, count) = self.tap_plan(taps);
         let plan = &plan[..count];
         let mut m = 0;
         while m < m_total {
@@ -205,5 +257,48 @@ impl Polyphase {
             y_im[m..m + n].copy_from_slice(&ai[..n]);
             m += LANES;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_vector_build_gives_the_fused_loops_sums_to_the_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if crate::dsp::has_avx2_fma() {
+            let bank = FilterBank::antoni();
+            let x_re = crate::dsp::synthetic::white_noise(1001, 1.0, 3);
+            let x_im = crate::dsp::synthetic::white_noise(1001, 1.0, 4);
+            for (real, d, taps) in [
+                (true, 2, &bank.h),
+                (false, 2, &bank.g),
+                (false, 3, &bank.h3[1]),
+            ] {
+                let mut poly = Polyphase::default();
+                poly.load(&x_re, &x_im, real, d, bank.max_taps());
+                let n = 1001 / d;
+                let (mut v_re, mut v_im) = (vec![0.0; n], vec![0.0; n]);
+                // SAFETY: the CPU has AVX2 and FMA, checked above
+                unsafe { poly.filter_avx2_fma(taps, &mut v_re, &mut v_im) };
+                let (mut f_re, mut f_im) = (vec![0.0; n], vec![0.0; n]);
+                let (mut p_re, mut p_im) = (vec![0.0; n], vec![0.0; n]);
+                if real {
+                    poly.filter_with::<true, true>(taps, &mut f_re, &mut f_im);
+                    poly.filter_with::<false, true>(taps, &mut p_re, &mut p_im);
+                } else {
+                    poly.filter_with::<true, false>(taps, &mut f_re, &mut f_im);
+                    poly.filter_with::<false, false>(taps, &mut p_re, &mut p_im);
+                }
+                assert_eq!((&v_re, &v_im), (&f_re, &f_im), "real {real}, d {d}");
+                for (v, p) in v_re.iter().chain(&v_im).zip(p_re.iter().chain(&p_im)) {
+                    assert!((v - p).abs() <= 1e-12, "{v} vs {p}");
+                }
+                assert!(v_re.iter().any(|&v| v != 0.0));
+            }
+            return;
+        }
+        eprintln!("SKIPPED: no AVX2 + FMA on this CPU, nothing to compare");
     }
 }
