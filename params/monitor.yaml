@@ -92,6 +92,7 @@
                                     # cannot be opened or written is a WARN in /diagnostics, never a stop. Start-up only.
     trend_failure_peak_g: 20.0      # failure threshold on a window's peak [g]: the RUL is the time to it (20 g: the
                                     # PRONOSTIA rig's end of test), 0 < x <= 1e4
-    trend_prior_life_s: 8340.0      # the typical life the RUL's population prior expects while nothing degrades [s]
-                                    # (8340 s: PRONOSTIA's accelerated lives; a plant sets its bearings' expected
-                                    # life, e.g. L10 hours x 3600), 60..1e10
+    trend_prior_life_s: 8500.0      # the population's median life [s]: the RUL while nothing degrades, and the age
+                                    # (the channel's age in the trend) from which a sustained departure is a danger
+                                    # (8500 s: PRONOSTIA's accelerated lives at 1800 r/min, 4000 N; a plant sets its
+                                    # bearings' median life, e.g. 5 x L10 hours x 3600), 60..1e10

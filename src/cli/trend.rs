@@ -3,6 +3,9 @@
 //! the prognosis scoreboard over several whole lives.
 
 use crate::bearing::Catalog;
+pub use crate::io::femto::{
+    pronostia_condition, pronostia_prior_life_s, pronostia_rpm, PRONOSTIA_REFERENCE_LIFE_S,
+};
 use crate::io::femto::{
     clock_disagreements, FemtoFolder, FEMTO_SAMPLE_RATE_HZ, STANDARD_GRAVITY_M_S2,
 };
@@ -100,7 +103,7 @@ pub struct FolderTrend {
 }
 
 /// The indicators of every snapshot of `dir` (read and computed on `threads` threads),
-/// then the engine over them in file order.
+/// then the engine over them in file order, with [`folder_settings`].
 pub fn trend_folder(
     dir: &Path,
     bearing: &str,
@@ -110,11 +113,72 @@ pub fn trend_folder(
     threads: usize,
     show_progress: bool,
 ) -> Result<FolderTrend> {
-    if !(rpm.is_finite() && rpm > 0.0) {
-        bail!("--rpm must be a finite speed > 0 r/min, got {rpm}");
-    }
+    let read = folder_indicators(dir, bearing, rpm, axis, threads, show_progress)?;
+    run_engine(&read, folder_settings(dir, failure_peak_g, PRONOSTIA_REFERENCE_LIFE_S)?)
+}
+
+/// A folder's snapshots as indicators, in file order.
+#[derive(Debug, Clone)]
+pub struct FolderIndicators {
+    pub dir: PathBuf,
+    /// (t_s, indicators, the snapshot's file) per snapshot.
+    pub points: Vec<(f64, Indicators, PathBuf)>,
+    pub clock_disagreements: usize,
+    pub missing_numbers: u64,
+}
+
+/// The engine's settings for a folder: one point per snapshot, failure at
+/// `failure_peak_g`, the population's median life `reference_life_s` (a life at
+/// PRONOSTIA's condition 1) carried to the folder's condition by the rating life
+/// ([`pronostia_prior_life_s`]); a folder of no known condition keeps `reference_life_s`.
+pub fn folder_settings(
+    dir: &Path,
+    failure_peak_g: f64,
+    reference_life_s: f64,
+) -> Result<TrendSettings> {
     if !(failure_peak_g.is_finite() && failure_peak_g > 0.0) {
         bail!("--failure-peak-g must be > 0 g, got {failure_peak_g}");
+    }
+    Ok(TrendSettings {
+        prior_life_s: pronostia_prior_life_s(dir, reference_life_s).unwrap_or(reference_life_s),
+        ..TrendSettings::new(
+            crate::io::femto::FEMTO_SNAPSHOT_SPACING_S,
+            failure_peak_g * STANDARD_GRAVITY_M_S2,
+        )
+    })
+}
+
+/// The engine over a folder's indicators.
+pub fn run_engine(read: &FolderIndicators, settings: TrendSettings) -> Result<FolderTrend> {
+    let mut engine = TrendEngine::new(settings)?;
+    let mut points = Vec::with_capacity(read.points.len());
+    for (k, (t_s, ind, path)) in read.points.iter().enumerate() {
+        let point = engine
+            .push(*t_s, ind)
+            .with_context(|| format!("{}: snapshot {k}", path.display()))?;
+        points.push(point);
+    }
+    Ok(FolderTrend {
+        dir: read.dir.clone(),
+        points,
+        clock_disagreements: read.clock_disagreements,
+        missing_numbers: read.missing_numbers,
+        baseline: engine.state().baseline.clone(),
+        settings,
+    })
+}
+
+/// The indicators of every snapshot of `dir`, read and computed on `threads` threads.
+pub fn folder_indicators(
+    dir: &Path,
+    bearing: &str,
+    rpm: f64,
+    axis: Axis,
+    threads: usize,
+    show_progress: bool,
+) -> Result<FolderIndicators> {
+    if !(rpm.is_finite() && rpm > 0.0) {
+        bail!("--rpm must be a finite speed > 0 r/min, got {rpm}");
     }
     let bearing = Catalog::builtin().get(bearing)?;
     let folder = FemtoFolder::open(dir)?;
@@ -180,29 +244,18 @@ pub fn trend_folder(
     progress.finish_and_clear();
     let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|(k, _)| *k);
-    let settings = TrendSettings::new(
-        crate::io::femto::FEMTO_SNAPSHOT_SPACING_S,
-        failure_peak_g * STANDARD_GRAVITY_M_S2,
-    );
-    let mut engine = TrendEngine::new(settings)?;
     let mut points = Vec::with_capacity(n);
     let mut clocks = Vec::with_capacity(n);
     for (k, r) in results {
         let (ind, clock) = r?;
-        let t_s = folder.nominal_t_s(k);
-        let point = engine
-            .push(t_s, &ind)
-            .with_context(|| format!("{}: snapshot {k}", folder.files[k].1.display()))?;
-        points.push(point);
+        points.push((folder.nominal_t_s(k), ind, folder.files[k].1.clone()));
         clocks.push((folder.files[k].0, clock));
     }
-    Ok(FolderTrend {
+    Ok(FolderIndicators {
         dir: dir.to_path_buf(),
         points,
         clock_disagreements: clock_disagreements(&clocks),
         missing_numbers: folder.missing_numbers(),
-        baseline: engine.state().baseline.clone(),
-        settings,
     })
 }
 
@@ -278,18 +331,6 @@ pub fn summary_line(points: &[TrendPoint]) -> SummaryLine {
             rul_low_s: last.and_then(|p| p.rul.low_s),
             rul_high_s: last.and_then(|p| p.rul.high_s),
         },
-    }
-}
-
-/// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
-pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
-    let name = dir.file_name()?.to_str()?;
-    let condition = name.strip_prefix("Bearing")?.split('_').next()?;
-    match condition {
-        "1" => Some(1800.0),
-        "2" => Some(1650.0),
-        "3" => Some(1500.0),
-        _ => None,
     }
 }
 

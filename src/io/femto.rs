@@ -228,6 +228,41 @@ pub fn parse_snapshot(bytes: &[u8], path: &Path, number: u64) -> Result<FemtoSna
     })
 }
 
+/// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
+pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
+    pronostia_condition(dir).map(|(rpm, _)| rpm)
+}
+
+/// Speed [r/min] and radial load [N] of a PRONOSTIA folder named `BearingC_k`.
+pub fn pronostia_condition(dir: &Path) -> Option<(f64, f64)> {
+    let name = dir.file_name()?.to_str()?;
+    let condition = name.strip_prefix("Bearing")?.split('_').next()?;
+    match condition {
+        "1" => Some((1800.0, 4000.0)),
+        "2" => Some((1650.0, 4200.0)),
+        "3" => Some((1500.0, 5000.0)),
+        _ => None,
+    }
+}
+
+/// The PRONOSTIA bearing's dynamic load rating [N] (challenge document, appendix A.1).
+pub const PRONOSTIA_DYNAMIC_RATING_N: f64 = 4000.0;
+/// The population's median life at PRONOSTIA's condition 1 (1800 r/min, 4000 N) [s]:
+/// the geometric mean of the three shared lives carried to condition 1 by the rating
+/// life (Bearing1_2 8700, Bearing2_2 7960 / 0.942 = 8450, Bearing3_1 5140 / 0.614 =
+/// 8370 s); docs/trends.md has the leave-one-out values.
+pub const PRONOSTIA_REFERENCE_LIFE_S: f64 = 8500.0;
+
+/// The median life at a PRONOSTIA folder's condition: `reference_life_s` (at condition
+/// 1) times the ratio of the rating lives, (C / P)^3 / n.
+pub fn pronostia_prior_life_s(dir: &Path, reference_life_s: f64) -> Option<f64> {
+    let (rpm, load) = pronostia_condition(dir)?;
+    let factor = |rpm: f64, load: f64| {
+        crate::trend::life::rating_life_factor(PRONOSTIA_DYNAMIC_RATING_N, load, rpm)
+    };
+    Some(reference_life_s * factor(rpm, load) / factor(1800.0, 4000.0))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,117 +15,29 @@
 //!    near: the RMS stands `danger_rms_ratio` x its baseline, or the model, fitted to at
 //!    least `danger_min_model_points` since the alert and with the peak within
 //!    `danger_extrapolation_ratio` of the threshold, gives `danger_probability` of
-//!    failure within `danger_horizon_s`; the verdict goes through the stage latch
-//!    (raise after `raise_points`, clear after `clear_points`);
-//! 4. the remaining life: the population prior (the growth a typical life of
-//!    `prior_life_s` needs to take the baseline peak to the failure threshold,
-//!    conditioned on survival so far); from the alert on, the earlier of that and the
-//!    exponential model fitted to the smoothed window peak since the alert
-//!    ([`super::degradation`]).
+//!    failure within `danger_horizon_s`; or, once the bearing is as old as the first
+//!    `danger_min_life_quantile` of the population got, a sustained departure: the
+//!    median health index of the last `sustained_points` at `sustained_health_index`
+//!    (alert or not). The verdict goes through the stage latch (raise after
+//!    `raise_points`, clear after `clear_points`);
+//! 4. the remaining life: the population's ([`super::life`]: a lognormal life of median
+//!    `prior_life_s` at this condition, conditioned on survival to this age); from the
+//!    danger on, the earlier of that and the exponential model fitted to the smoothed
+//!    window peak since the alert ([`super::degradation`]).
 
 use super::baseline::{median, Baseline};
 use super::degradation::{ExponentialDegradation, ExponentialPrior, RulEstimate};
 use super::health::health_index;
 use super::indicators::{Indicators, INDICATOR_COUNT};
+use super::life::LifePrior;
+use super::settings::TrendSettings;
 use super::stages::{AlarmStage, StageLatch};
 use super::TrendError;
-use crate::monitor::alarm::Hysteresis;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// Index of the RMS in [`Indicators::values`].
 const RMS: usize = 0;
-
-/// Everything the engine is told. Times in s, accelerations in m/s^2, rates per s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TrendSettings {
-    /// Nominal time between points (the RUL's resolution) [s].
-    pub spacing_s: f64,
-    pub smoothing_points: usize,
-    pub baseline_min_points: usize,
-    pub baseline_max_points: usize,
-    pub alert_health_index: f64,
-    pub danger_rms_ratio: f64,
-    pub danger_horizon_s: f64,
-    /// Probability of failure within `danger_horizon_s` that makes an alert a danger.
-    pub danger_probability: f64,
-    /// Points the model must have seen since the alert before it can call a danger (its
-    /// prior alone is the population's, not this bearing's).
-    pub danger_min_model_points: usize,
-    /// The model calls a danger only once the window peak is within this factor of the
-    /// failure threshold: an exponential extrapolated over more is a guess.
-    pub danger_extrapolation_ratio: f64,
-    pub raise_points: u32,
-    pub clear_points: u32,
-    /// The failure threshold on the peak acceleration [m/s^2].
-    pub failure_peak_m_s2: f64,
-    /// The typical life the prior expects [s].
-    pub prior_life_s: f64,
-    /// Relative standard deviation of the prior's growth rate.
-    pub prior_life_spread: f64,
-    /// Prior of the peak's log-growth rate once degradation is seen [1/s]: mean, sd.
-    pub onset_growth_per_s: (f64, f64),
-    /// Smallest scatter of one point about the model's line (natural log units).
-    pub min_model_noise: f64,
-}
-
-impl TrendSettings {
-    /// Defaults for a run to failure watched at one point every `spacing_s`, failing at
-    /// `failure_peak_m_s2`. The counts are in points; docs/trends.md says why each.
-    pub fn new(spacing_s: f64, failure_peak_m_s2: f64) -> TrendSettings {
-        TrendSettings {
-            spacing_s,
-            smoothing_points: 5,
-            baseline_min_points: 30,
-            baseline_max_points: 180,
-            alert_health_index: 4.0,
-            danger_rms_ratio: 4.0,
-            danger_horizon_s: 1800.0,
-            danger_probability: 0.5,
-            danger_min_model_points: 30,
-            danger_extrapolation_ratio: 4.0,
-            raise_points: 3,
-            clear_points: 30,
-            failure_peak_m_s2,
-            prior_life_s: 8340.0,
-            prior_life_spread: 0.5,
-            onset_growth_per_s: (1e-3, 1e-3),
-            min_model_noise: 0.2,
-        }
-    }
-
-    fn check(&self) -> Result<(), TrendError> {
-        let pos = |v: f64| v.is_finite() && v > 0.0;
-        let ok = pos(self.spacing_s)
-            && self.smoothing_points >= 1
-            && self.baseline_min_points >= 3
-            && self.baseline_max_points >= self.baseline_min_points
-            && pos(self.alert_health_index)
-            && pos(self.danger_rms_ratio)
-            && pos(self.danger_horizon_s)
-            && self.danger_probability > 0.0
-            && self.danger_probability < 1.0
-            && self.danger_extrapolation_ratio >= 1.0
-            && pos(self.failure_peak_m_s2)
-            && pos(self.prior_life_s)
-            && pos(self.prior_life_spread)
-            && self.onset_growth_per_s.0.is_finite()
-            && pos(self.onset_growth_per_s.1)
-            && pos(self.min_model_noise);
-        if ok {
-            Ok(())
-        } else {
-            Err(TrendError::BadSettings(format!("{self:?}")))
-        }
-    }
-
-    fn hysteresis(&self) -> Hysteresis {
-        Hysteresis {
-            raise_hops: self.raise_points,
-            clear_hops: self.clear_points,
-        }
-    }
-}
 
 /// One trend point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -163,6 +75,10 @@ pub struct EngineState {
     pub pending: Option<(AlarmStage, u32)>,
     /// The degradation model since the alert, if any.
     pub model: Option<ExponentialDegradation>,
+    /// The last health indices (at most `sustained_points`; none before the baseline).
+    /// Absent from states stored before it existed: refilled within `sustained_points`.
+    #[serde(default)]
+    pub recent_health: VecDeque<f64>,
 }
 
 /// The trend engine of one channel.
@@ -191,6 +107,7 @@ impl TrendEngine {
                 stage: AlarmStage::Ok,
                 pending: None,
                 model: None,
+                recent_health: VecDeque::new(),
             },
         })
     }
@@ -267,7 +184,18 @@ impl TrendEngine {
         if let Some(model) = &mut st.model {
             model.observe(t_s, peak)?;
         }
-        let danger = alerting && {
+        if let Some(h) = hi.filter(|h| h.is_finite()) {
+            st.recent_health.push_back(h);
+            while st.recent_health.len() > s.sustained_points {
+                st.recent_health.pop_front();
+            }
+        }
+        let life = LifePrior::new(s.prior_life_s, s.prior_life_spread)?;
+        let sustained = st.recent_health.len() >= s.sustained_points
+            && t_s >= life.age_at(s.danger_min_life_quantile)
+            && median(&mut st.recent_health.iter().copied().collect::<Vec<_>>())
+                >= s.sustained_health_index;
+        let danger = sustained || (alerting && {
             let rms_ratio = st
                 .baseline
                 .as_ref()
@@ -279,7 +207,7 @@ impl TrendEngine {
                         >= s.danger_probability
             });
             rms_ratio >= s.danger_rms_ratio || near
-        };
+        });
         let seen = if danger {
             AlarmStage::Danger
         } else if alerting {
@@ -306,13 +234,14 @@ impl TrendEngine {
             st.model = None;
         }
 
-        // the population's estimate at this age, and the bearing's own trend once it
-        // degrades: the earlier of the two, quantile by quantile
-        let level = st.baseline_peak_m_s2.unwrap_or(peak);
-        let population = healthy_prior(&s, level)?.rul(t_s, s.failure_peak_m_s2, s.spacing_s);
+        // the population's estimate at this age, and the bearing's own trend once
+        // failure is near: the earlier of the two, quantile by quantile
+        let population = life.rul(t_s);
         let rul = match &st.model {
-            Some(m) => earlier(population, m.rul(t_s, s.failure_peak_m_s2, s.spacing_s)),
-            None => population,
+            Some(m) if st.stage == AlarmStage::Danger => {
+                earlier(population, m.rul(t_s, s.failure_peak_m_s2, s.spacing_s))
+            }
+            _ => population,
         };
         Ok(TrendPoint {
             t_s,
@@ -339,133 +268,6 @@ fn earlier(a: RulEstimate, b: RulEstimate) -> RulEstimate {
     }
 }
 
-/// The population prior of a healthy bearing: its peak grows from `peak` at t = 0 to the
-/// failure threshold in `prior_life_s`, the growth rate spread by `prior_life_spread`.
-fn healthy_prior(s: &TrendSettings, peak: f64) -> Result<ExponentialDegradation, TrendError> {
-    let rise = (s.failure_peak_m_s2 / peak).ln().max(0.1);
-    let beta = rise / s.prior_life_s;
-    let prior = ExponentialPrior {
-        log_theta_mean: peak.ln(),
-        log_theta_sd: s.min_model_noise,
-        beta_mean_per_s: beta,
-        beta_sd_per_s: s.prior_life_spread * beta,
-        noise_sd: s.min_model_noise,
-    };
-    ExponentialDegradation::new(prior, 0.0, 0.0)
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    /// A synthetic life: healthy indicators with a deterministic 3 % wobble, a shock
-    /// every 37th point, and from `onset_s` on an exponential growth of every level
-    /// (the peak reaching `fail` at `end_s`).
-    fn life(spacing: f64, onset_s: f64, end_s: f64, fail: f64) -> Vec<(f64, Indicators)> {
-        let growth = (fail / 10.0).ln() / (end_s - onset_s);
-        let n = (end_s / spacing) as usize + 1;
-        (0..n)
-            .map(|k| {
-                let t = k as f64 * spacing;
-                let wobble = 1.0 + 0.03 * ((k * 7919) % 13) as f64 / 13.0;
-                let g = if t > onset_s {
-                    (growth * (t - onset_s)).exp()
-                } else {
-                    1.0
-                };
-                let shock = if k % 37 == 36 { 5.0 } else { 1.0 };
-                let ind = Indicators {
-                    rms_m_s2: 3.0 * wobble * g,
-                    peak_m_s2: 10.0 * wobble * g * shock,
-                    block_peak_m_s2: 8.0 * wobble * g,
-                    crest_factor: 3.3 * wobble * shock,
-                    kurtosis: 3.0 * wobble * shock * shock,
-                    velocity_rms_m_s: 1e-3 * wobble * g,
-                    high_frequency_rms_m_s2: 1.0 * wobble * g,
-                    demodulation_rms_m_s2: 0.5 * wobble * g,
-                    family_lines_m2_s4: None,
-                };
-                (t, ind)
-            })
-            .collect()
-    }
-
-    fn settings() -> TrendSettings {
-        TrendSettings::new(10.0, 196.133)
-    }
-
-    #[test]
-    fn a_degrading_life_alerts_then_dangers_and_the_rul_closes_on_the_truth() {
-        let (onset, end) = (6000.0, 8000.0);
-        let mut e = TrendEngine::new(settings()).unwrap();
-        let points: Vec<TrendPoint> = life(10.0, onset, end, 196.133)
-            .iter()
-            .map(|(t, ind)| e.push(*t, ind).unwrap())
-            .collect();
-        let first = |s| points.iter().find(|p| p.alarm >= s).map(|p| p.t_s);
-        let alert = first(AlarmStage::Alert).expect("an alert");
-        let danger = first(AlarmStage::Danger).expect("a danger");
-        // no alarm from the healthy part, its shocks included
-        assert!(
-            alert > onset && danger >= alert && danger < end,
-            "{alert} {danger}"
-        );
-        assert!(points[100].health_index.unwrap().abs() < 4.0);
-        // late in the life the estimate is within a factor 2 of the truth and early
-        let p = points.iter().find(|p| p.t_s >= 7500.0).unwrap();
-        let rul = p.rul.rul_s.unwrap();
-        assert!(
-            rul > 0.4 * (end - p.t_s) && rul < 1.5 * (end - p.t_s),
-            "{p:?}"
-        );
-        assert!(p.rul.low_s.unwrap() <= rul && rul <= p.rul.high_s.unwrap_or(f64::INFINITY));
-        // healthy: the prior's estimate, finite and shrinking as the bearing ages
-        let (a, b) = (
-            points[60].rul.rul_s.unwrap(),
-            points[300].rul.rul_s.unwrap(),
-        );
-        assert!(a.is_finite() && b.is_finite() && b < a, "{a} {b}");
-    }
-
-    #[test]
-    fn bad_points_are_errors_not_panics() {
-        let mut e = TrendEngine::new(settings()).unwrap();
-        let (t, ind) = life(10.0, 1000.0, 2000.0, 196.133)[0];
-        e.push(t, &ind).unwrap();
-        assert!(matches!(
-            e.push(t, &ind),
-            Err(TrendError::TimeNotIncreasing { .. })
-        ));
-        let mut bad = ind;
-        bad.kurtosis = f64::NAN;
-        assert!(e.push(t + 10.0, &bad).is_err());
-        let mut s = settings();
-        s.baseline_max_points = 1;
-        assert!(TrendEngine::new(s).is_err());
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(16))]
-        #[test]
-        fn a_resumed_engine_continues_exactly(split in 1usize..700) {
-            let points = life(10.0, 5000.0, 7000.0, 196.133);
-            let mut whole = TrendEngine::new(settings()).unwrap();
-            let expected: Vec<TrendPoint> = points.iter().map(|(t, i)| whole.push(*t, i).unwrap()).collect();
-            let mut first = TrendEngine::new(settings()).unwrap();
-            for (t, i) in &points[..split] {
-                first.push(*t, i).unwrap();
-            }
-            // through JSON, as a store would keep it
-            let stored = serde_json::to_string(first.state()).unwrap();
-            let state: EngineState = serde_json::from_str(&stored).unwrap();
-            let mut resumed = TrendEngine::resume(settings(), state).unwrap();
-            for (k, (t, i)) in points.iter().enumerate().skip(split) {
-                let p = resumed.push(*t, i).unwrap();
-                prop_assert_eq!(p.alarm, expected[k].alarm, "point {}", k);
-                prop_assert_eq!(p.health_index, expected[k].health_index);
-                prop_assert_eq!(p.rul, expected[k].rul);
-            }
-        }
-    }
-}
+#[path = "engine_tests.rs"]
+mod tests;

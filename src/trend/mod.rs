@@ -7,6 +7,9 @@
 //! - [`stages`]: the alarm stages `ok` / `alert` / `danger` with hysteresis;
 //! - [`degradation`]: the exponential degradation model with Bayesian updating and the
 //!   remaining useful life (RUL) with bounds;
+//! - [`life`]: the population's life at the bearing's condition (the RUL before the
+//!   bearing's own trend says anything, and the age from which failures are due);
+//! - [`settings`]: what the engine is told;
 //! - [`engine`]: all of it for one channel, point by point, its state storable.
 //!
 //! See docs/trends.md for the method and its measured figures.
@@ -16,10 +19,13 @@ pub mod degradation;
 pub mod engine;
 pub mod health;
 pub mod indicators;
+pub mod life;
+pub mod settings;
 pub mod stages;
 
 pub use degradation::RulEstimate;
-pub use engine::{EngineState, TrendEngine, TrendPoint, TrendSettings};
+pub use engine::{EngineState, TrendEngine, TrendPoint};
+pub use settings::TrendSettings;
 pub use indicators::{indicators, IndicatorBands, Indicators};
 pub use stages::AlarmStage;
 

@@ -83,7 +83,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("trend_interval_s", Double(10.0)),
         ("trend_db", Str(DEFAULT_TREND_DB.into())),
         ("trend_failure_peak_g", Double(20.0)),
-        ("trend_prior_life_s", Double(8340.0)),
+        ("trend_prior_life_s", Double(8500.0)),
     ]
 }
 
@@ -290,7 +290,8 @@ pub struct MonitorSettings {
     pub trend_db: String,
     /// The failure threshold on a window's peak [g] (RUL is the time to it).
     pub trend_failure_peak_g: f64,
-    /// The typical life the RUL's population prior expects [s].
+    /// The population's median life [s] (the RUL while nothing degrades; the age gate of a
+    /// sustained departure's danger).
     pub trend_prior_life_s: f64,
 }
 
@@ -337,7 +338,7 @@ impl Default for MonitorSettings {
             trend_interval_s: 10.0,
             trend_db: String::new(),
             trend_failure_peak_g: 20.0,
-            trend_prior_life_s: 8340.0,
+            trend_prior_life_s: 8500.0,
         };
         for (name, value) in declared() {
             s.apply(name, &value);
