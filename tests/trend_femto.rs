@@ -112,11 +112,12 @@ fn the_shared_femto_lives_hold_their_floors() {
     );
     // measured floors (docs/trends.md): lives with danger >= 10 min before the end,
     // the mean challenge accuracy over the 18 cuts
-    assert!(f.danger_10_min_before_end >= 1, "{f:?}");
-    assert!(f.mean_cut_accuracy >= 0.09, "{f:?}");
-    // per bearing: (alert lead, danger lead) floors [s], measured 440/130, 6060/3790, 140/140
+    assert!(f.danger_10_min_before_end >= 2, "{f:?}");
+    assert!(f.mean_cut_accuracy >= 0.39, "{f:?}");
+    // per bearing: (alert lead, danger lead) floors [s], measured 920/920, 6060/3790, 140/140
+    // (Bearing1_2's danger from the sustained departure at the age failures are due)
     for (name, alert, danger) in [
-        ("Bearing1_2", 400.0, 120.0),
+        ("Bearing1_2", 880.0, 880.0),
         ("Bearing2_2", 6000.0, 3600.0),
         ("Bearing3_1", 120.0, 120.0),
     ] {
@@ -134,4 +135,17 @@ fn the_shared_femto_lives_hold_their_floors() {
     }
     // only Bearing2_2's mid-life rise (RMS x 3 from a third of its life) alerts in the first half
     assert!(f.alert_in_first_half <= 1, "{f:?}");
+    // per bearing: the mean cut accuracy, measured 0.464, 0.379, 0.389
+    for (name, accuracy) in [
+        ("Bearing1_2", 0.44),
+        ("Bearing2_2", 0.35),
+        ("Bearing3_1", 0.36),
+    ] {
+        let l = board.lives.iter().find(|l| l.name == name).unwrap();
+        assert!(
+            l.mean_cut_accuracy >= accuracy,
+            "{name}: cut accuracy {:.3} < {accuracy}",
+            l.mean_cut_accuracy
+        );
+    }
 }
