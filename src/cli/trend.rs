@@ -3,11 +3,12 @@
 //! the prognosis scoreboard over several whole lives.
 
 use crate::bearing::Catalog;
-pub use crate::io::femto::{
-    pronostia_condition, pronostia_prior_life_s, pronostia_rpm, PRONOSTIA_REFERENCE_LIFE_S,
-};
 use crate::io::femto::{
     clock_disagreements, FemtoFolder, FEMTO_SAMPLE_RATE_HZ, STANDARD_GRAVITY_M_S2,
+};
+pub use crate::io::femto::{
+    folder_settings, pronostia_condition, pronostia_prior_life_s, pronostia_rpm,
+    PRONOSTIA_REFERENCE_LIFE_S,
 };
 use crate::trend::{
     indicators, IndicatorBands, Indicators, TrendEngine, TrendPoint, TrendSettings,
@@ -113,8 +114,11 @@ pub fn trend_folder(
     threads: usize,
     show_progress: bool,
 ) -> Result<FolderTrend> {
-    let read = folder_indicators(dir, bearing, rpm, axis, threads, show_progress)?;
-    run_engine(&read, folder_settings(dir, failure_peak_g, PRONOSTIA_REFERENCE_LIFE_S)?)
+    let settings = folder_settings(dir, failure_peak_g, PRONOSTIA_REFERENCE_LIFE_S)?;
+    run_engine(
+        &folder_indicators(dir, bearing, rpm, axis, threads, show_progress)?,
+        settings,
+    )
 }
 
 /// A folder's snapshots as indicators, in file order.
@@ -127,37 +131,19 @@ pub struct FolderIndicators {
     pub missing_numbers: u64,
 }
 
-/// The engine's settings for a folder: one point per snapshot, failure at
-/// `failure_peak_g`, the population's median life `reference_life_s` (a life at
-/// PRONOSTIA's condition 1) carried to the folder's condition by the rating life
-/// ([`pronostia_prior_life_s`]); a folder of no known condition keeps `reference_life_s`.
-pub fn folder_settings(
-    dir: &Path,
-    failure_peak_g: f64,
-    reference_life_s: f64,
-) -> Result<TrendSettings> {
-    if !(failure_peak_g.is_finite() && failure_peak_g > 0.0) {
-        bail!("--failure-peak-g must be > 0 g, got {failure_peak_g}");
-    }
-    Ok(TrendSettings {
-        prior_life_s: pronostia_prior_life_s(dir, reference_life_s).unwrap_or(reference_life_s),
-        ..TrendSettings::new(
-            crate::io::femto::FEMTO_SNAPSHOT_SPACING_S,
-            failure_peak_g * STANDARD_GRAVITY_M_S2,
-        )
-    })
-}
-
 /// The engine over a folder's indicators.
 pub fn run_engine(read: &FolderIndicators, settings: TrendSettings) -> Result<FolderTrend> {
     let mut engine = TrendEngine::new(settings)?;
-    let mut points = Vec::with_capacity(read.points.len());
-    for (k, (t_s, ind, path)) in read.points.iter().enumerate() {
-        let point = engine
-            .push(*t_s, ind)
-            .with_context(|| format!("{}: snapshot {k}", path.display()))?;
-        points.push(point);
-    }
+    let points = read
+        .points
+        .iter()
+        .enumerate()
+        .map(|(k, (t_s, ind, path))| {
+            engine
+                .push(*t_s, ind)
+                .with_context(|| format!("{}: snapshot {k}", path.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
     Ok(FolderTrend {
         dir: read.dir.clone(),
         points,

@@ -17,7 +17,9 @@ pub const CUT_FRACTIONS: [f64; 6] = [0.3, 0.5, 0.7, 0.8, 0.9, 0.95];
 /// A = exp(-ln(0.5) Er / 5) for Er <= 0 (late), exp(+ln(0.5) Er / 20) for Er > 0 (early).
 /// An estimate that is unknown scores 0.
 pub fn challenge_accuracy(true_rul_s: f64, estimated_rul_s: Option<f64>) -> f64 {
-    estimated_rul_s.map_or(0.0, |est| crate::trend::life::challenge_accuracy(true_rul_s, est))
+    estimated_rul_s.map_or(0.0, |est| {
+        crate::trend::life::challenge_accuracy(true_rul_s, est)
+    })
 }
 
 /// One cut: where, the truth, the estimate and its accuracy.

@@ -228,6 +228,29 @@ pub fn parse_snapshot(bytes: &[u8], path: &Path, number: u64) -> Result<FemtoSna
     })
 }
 
+/// The engine's settings for a folder: one point per snapshot, failure at
+/// `failure_peak_g`, the population's median life `reference_life_s` (a life at
+/// PRONOSTIA's condition 1) carried to the folder's condition by the rating life
+/// ([`pronostia_prior_life_s`]); a folder of no known condition keeps `reference_life_s`.
+pub fn folder_settings(
+    dir: &Path,
+    failure_peak_g: f64,
+    reference_life_s: f64,
+) -> Result<crate::trend::TrendSettings, crate::trend::TrendError> {
+    if !(failure_peak_g.is_finite() && failure_peak_g > 0.0) {
+        return Err(crate::trend::TrendError::BadSettings(format!(
+            "the failure peak must be > 0 g, got {failure_peak_g}"
+        )));
+    }
+    Ok(crate::trend::TrendSettings {
+        prior_life_s: pronostia_prior_life_s(dir, reference_life_s).unwrap_or(reference_life_s),
+        ..crate::trend::TrendSettings::new(
+            FEMTO_SNAPSHOT_SPACING_S,
+            failure_peak_g * STANDARD_GRAVITY_M_S2,
+        )
+    })
+}
+
 /// The speed of a PRONOSTIA folder named `BearingC_k` (condition C = 1, 2, 3).
 pub fn pronostia_rpm(dir: &Path) -> Option<f64> {
     pronostia_condition(dir).map(|(rpm, _)| rpm)

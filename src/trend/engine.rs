@@ -195,19 +195,20 @@ impl TrendEngine {
             && t_s >= life.age_at(s.danger_min_life_quantile)
             && median(&mut st.recent_health.iter().copied().collect::<Vec<_>>())
                 >= s.sustained_health_index;
-        let danger = sustained || (alerting && {
-            let rms_ratio = st
-                .baseline
-                .as_ref()
-                .map_or(0.0, |b| smoothed[RMS] / b.level(RMS));
-            let near = st.model.as_ref().is_some_and(|m| {
-                m.points() >= s.danger_min_model_points
-                    && peak * s.danger_extrapolation_ratio >= s.failure_peak_m_s2
-                    && m.failure_probability(t_s + s.danger_horizon_s, s.failure_peak_m_s2)
-                        >= s.danger_probability
+        let danger = sustained
+            || (alerting && {
+                let rms_ratio = st
+                    .baseline
+                    .as_ref()
+                    .map_or(0.0, |b| smoothed[RMS] / b.level(RMS));
+                let near = st.model.as_ref().is_some_and(|m| {
+                    m.points() >= s.danger_min_model_points
+                        && peak * s.danger_extrapolation_ratio >= s.failure_peak_m_s2
+                        && m.failure_probability(t_s + s.danger_horizon_s, s.failure_peak_m_s2)
+                            >= s.danger_probability
+                });
+                rms_ratio >= s.danger_rms_ratio || near
             });
-            rms_ratio >= s.danger_rms_ratio || near
-        });
         let seen = if danger {
             AlarmStage::Danger
         } else if alerting {

@@ -129,7 +129,10 @@ fn a_sustained_departure_is_a_danger_once_the_bearing_is_old_enough() {
     // old: a departure that never reaches the alert level is a danger within minutes
     let old = impulsive_drift(7000.0, 1e9, 8000.0);
     let d = first_danger(s, &old).expect("a danger from the sustained departure");
-    assert!(d > 7000.0 && d < 7000.0 + 10.0 * (s.sustained_points as f64 + 5.0), "{d}");
+    assert!(
+        d > 7000.0 && d < 7000.0 + 10.0 * (s.sustained_points as f64 + 5.0),
+        "{d}"
+    );
     // the rule off: nothing (the departure stays under the alert level)
     let off = TrendSettings {
         sustained_health_index: 1e9,
@@ -139,6 +142,12 @@ fn a_sustained_departure_is_a_danger_once_the_bearing_is_old_enough() {
     // young: the same departure, over before the population's failures are due, is none
     let young = impulsive_drift(2000.0, 4000.0, 8000.0);
     assert_eq!(first_danger(s, &young), None);
+    // ... because of the age gate: without it the young departure is a danger
+    let ungated = TrendSettings {
+        danger_min_life_quantile: 1e-9,
+        ..s
+    };
+    assert!(first_danger(ungated, &young).is_some_and(|d| d < 4000.0));
     // a few points of it are none either
     let brief = impulsive_drift(7000.0, 7000.0 + 10.0 * 10.0, 8000.0);
     assert_eq!(first_danger(s, &brief), None);
@@ -157,7 +166,10 @@ fn a_state_stored_before_the_sustained_rule_resumes() {
     }
     // as an older store holds it: no `recent_health`
     let mut json: serde_json::Value = serde_json::to_value(e.state()).unwrap();
-    json.as_object_mut().unwrap().remove("recent_health").unwrap();
+    json.as_object_mut()
+        .unwrap()
+        .remove("recent_health")
+        .unwrap();
     let state: EngineState = serde_json::from_value(json).unwrap();
     assert!(state.recent_health.is_empty());
     let mut resumed = TrendEngine::resume(s, state).unwrap();

@@ -25,8 +25,8 @@ pub mod stages;
 
 pub use degradation::RulEstimate;
 pub use engine::{EngineState, TrendEngine, TrendPoint};
-pub use settings::TrendSettings;
 pub use indicators::{indicators, IndicatorBands, Indicators};
+pub use settings::TrendSettings;
 pub use stages::AlarmStage;
 
 use thiserror::Error;
