@@ -12,10 +12,11 @@
 //!   an estimate and the estimate that maximises its expectation over a distribution.
 //!
 //! Why an estimate that maximises the expected accuracy and not a fixed quantile: the
-//! challenge's accuracy halves at 5 % late and at 20 % early, a loss that is neither
-//! linear nor scale-free in the error; the estimate that does best on it depends on the
-//! spread of the distribution (a narrow one: close to its median; a wide one: an early
-//! quantile), which one fixed quantile cannot follow.
+//! challenge's accuracy halves at 5 % late and at 20 % early, in relative error, a loss
+//! that is not linear in the error; for a new bearing's lognormal life the best estimate
+//! is close to the 20 % quantile, but the remaining life of an aged bearing (conditioned
+//! on its survival) is skewed, and its 20 % quantile far too early (spread 0.2, age 0.8 x
+//! the median: 1030 s against 2160 s, expected accuracy 0.16 against 0.21).
 
 use super::degradation::{normal_cdf, RulEstimate, RUL_HIGH_QUANTILE, RUL_LOW_QUANTILE};
 use super::TrendError;
@@ -221,11 +222,39 @@ mod tests {
     #[test]
     fn the_optimal_estimate_leans_early_and_more_so_when_the_spread_is_wide() {
         // a narrow spread: near the median, a little early
-        let narrow = LifePrior::new(10_000.0, 0.02).unwrap().rul(0.0).rul_s.unwrap();
+        let narrow = LifePrior::new(10_000.0, 0.02)
+            .unwrap()
+            .rul(0.0)
+            .rul_s
+            .unwrap();
         assert!(narrow < 10_000.0 && narrow > 9_500.0, "{narrow}");
         // a wide one: an early quantile, well below the median
-        let wide = LifePrior::new(10_000.0, 0.5).unwrap().rul(0.0).rul_s.unwrap();
+        let wide = LifePrior::new(10_000.0, 0.5)
+            .unwrap()
+            .rul(0.0)
+            .rul_s
+            .unwrap();
         assert!(wide < 0.8 * 10_000.0 && wide < narrow - 1500.0, "{wide}");
+        // it beats the fixed rules where they are worst: the median of a wide spread (late
+        // too often), the 20 % quantile of an aged bearing's remaining life (skewed by the
+        // survival: far too early)
+        let expected = |p: &LifePrior, age: f64, estimate: f64| {
+            (0..QUANTILES)
+                .map(|i| (i as f64 + 0.5) / QUANTILES as f64)
+                .map(|q| challenge_accuracy(p.residual_quantile(age, q), estimate))
+                .sum::<f64>()
+                / QUANTILES as f64
+        };
+        let w = LifePrior::new(10_000.0, 0.5).unwrap();
+        let best = w.rul(0.0).rul_s.unwrap();
+        assert!(expected(&w, 0.0, best) > expected(&w, 0.0, 10_000.0) + 0.02);
+        let p = LifePrior::new(10_000.0, 0.2).unwrap();
+        let (best, q20) = (
+            p.rul(8000.0).rul_s.unwrap(),
+            p.residual_quantile(8000.0, 0.2),
+        );
+        assert!(best > 1.5 * q20, "{best} {q20}");
+        assert!(expected(&p, 8000.0, best) > expected(&p, 8000.0, q20) + 0.03);
         assert_eq!(challenge_optimal(&[]), None);
         assert_eq!(challenge_optimal(&[5.0]), Some(5.0));
     }
