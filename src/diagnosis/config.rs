@@ -5,6 +5,9 @@ use serde::{Deserialize, Serialize};
 
 /// Unit of acceleration samples: the one unit type of the project (files, messages,
 /// command line and diagnosis all use it).
+/// Standard gravity [m/s^2]: g to m/s^2, the one place it is written.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Unit {
@@ -18,7 +21,7 @@ impl Unit {
     /// Factor that turns a sample in this unit into m/s^2.
     pub fn to_m_s2(self) -> f64 {
         match self {
-            Unit::G => 9.80665,
+            Unit::G => STANDARD_GRAVITY_M_S2,
             Unit::MetersPerSecondSquared => 1.0,
         }
     }
