@@ -83,6 +83,67 @@ fn json_lines_have_the_issues_fields_and_a_growing_life_ends_in_danger() {
     assert!(s["rul_s"].as_f64().is_some());
 }
 
+/// `bearing trend DIR --json`'s first point and summary (`--prior-life-s` when given).
+fn cli_run(
+    dir: &std::path::Path,
+    prior_life_s: Option<&str>,
+) -> (serde_json::Value, serde_json::Value) {
+    let mut args = vec!["trend", dir.to_str().unwrap(), "--rpm", "1800", "--json"];
+    if let Some(life) = prior_life_s {
+        args.extend(["--prior-life-s", life]);
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_bearing"))
+        .args(&args)
+        .output()
+        .expect("bearing runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    (
+        lines[lines.len() / 2].clone(),
+        lines[lines.len() - 1].clone(),
+    )
+}
+
+#[test]
+fn the_prior_life_given_sets_the_rul_while_nothing_degrades() {
+    let tmp = TempDir::new("trend-prior-life");
+    write_life(&tmp.0, 120);
+    // mid-life (flat: the growth starts at 80 %), the RUL is the population's
+    let (default_mid, _) = cli_run(&tmp.0, None);
+    let (long_mid, long_summary) = cli_run(&tmp.0, Some("100000"));
+    let (short_rul, long_rul) = (
+        default_mid["rul_s"].as_f64().expect("a RUL"),
+        long_mid["rul_s"].as_f64().expect("a RUL"),
+    );
+    assert!(
+        long_rul > 5.0 * short_rul && long_rul > 50_000.0,
+        "default {default_mid}, --prior-life-s 100000 {long_mid}"
+    );
+    assert_eq!(long_summary["summary"]["snapshots"], 120);
+    // a life that is no life is refused, saying why
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_bearing"))
+        .args([
+            "trend",
+            tmp.0.to_str().unwrap(),
+            "--rpm",
+            "1800",
+            "--prior-life-s",
+            "0",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--prior-life-s"));
+}
+
 #[test]
 #[ignore = "needs the recordings in ../shared/data (set BEARING_DATA_DIR)"]
 fn the_shared_femto_lives_hold_their_floors() {

@@ -42,6 +42,12 @@ pub struct TrendArgs {
     /// when the vibration passed 20 g).
     #[arg(long, default_value_t = 20.0)]
     pub failure_peak_g: f64,
+    /// The population's median life at this folder's operating condition [s]: the RUL
+    /// while nothing degrades, and the age from which a sustained departure is a danger.
+    /// Default: PRONOSTIA's, carried to the condition of a folder named BearingC_k (else
+    /// condition 1's, 8500 s). Give it for any other rig.
+    #[arg(long, conflicts_with = "score")]
+    pub prior_life_s: Option<f64>,
     /// Which accelerometer: both (the worse of the two, indicator by indicator), or one.
     #[arg(long, value_enum, default_value_t = Axis::Both)]
     pub axis: Axis,
@@ -115,6 +121,19 @@ pub fn trend_folder(
     show_progress: bool,
 ) -> Result<FolderTrend> {
     let settings = folder_settings(dir, failure_peak_g, PRONOSTIA_REFERENCE_LIFE_S)?;
+    trend_folder_with(dir, bearing, rpm, axis, settings, threads, show_progress)
+}
+
+/// [`trend_folder`] with the engine's settings given.
+pub fn trend_folder_with(
+    dir: &Path,
+    bearing: &str,
+    rpm: f64,
+    axis: Axis,
+    settings: TrendSettings,
+    threads: usize,
+    show_progress: bool,
+) -> Result<FolderTrend> {
     run_engine(
         &folder_indicators(dir, bearing, rpm, axis, threads, show_progress)?,
         settings,
@@ -339,15 +358,14 @@ pub fn run(args: &TrendArgs) -> Result<()> {
     let rpm = args
         .rpm
         .context("--rpm is needed (the shaft speed in r/min, e.g. 1800)")?;
-    let run = trend_folder(
-        dir,
-        &args.bearing,
-        rpm,
-        args.axis,
-        args.failure_peak_g,
-        threads,
-        true,
-    )?;
+    let mut settings = folder_settings(dir, args.failure_peak_g, PRONOSTIA_REFERENCE_LIFE_S)?;
+    if let Some(life_s) = args.prior_life_s {
+        if !(life_s.is_finite() && life_s > 0.0) {
+            bail!("--prior-life-s must be a life in seconds > 0, got {life_s}");
+        }
+        settings.prior_life_s = life_s;
+    }
+    let run = trend_folder_with(dir, &args.bearing, rpm, args.axis, settings, threads, true)?;
     if run.clock_disagreements > 0 || run.missing_numbers > 0 {
         eprintln!(
             "note: {}: {} snapshot clock steps disagree with the nominal 10 s, {} snapshot numbers missing; times follow the file numbers",
