@@ -4,11 +4,8 @@
 
 use crate::bearing::Catalog;
 use crate::io::femto::{
-    clock_disagreements, FemtoFolder, FEMTO_SAMPLE_RATE_HZ, STANDARD_GRAVITY_M_S2,
-};
-pub use crate::io::femto::{
-    folder_settings, pronostia_condition, pronostia_prior_life_s, pronostia_rpm,
-    PRONOSTIA_REFERENCE_LIFE_S,
+    clock_disagreements, folder_settings, FemtoFolder, FEMTO_SAMPLE_RATE_HZ,
+    PRONOSTIA_REFERENCE_LIFE_S, STANDARD_GRAVITY_M_S2,
 };
 use crate::trend::{
     indicators, IndicatorBands, Indicators, TrendEngine, TrendPoint, TrendSettings,
@@ -380,7 +377,7 @@ pub fn run(args: &TrendArgs) -> Result<()> {
             title: &title,
             baseline: run.baseline.as_ref(),
             failure_peak_g: args.failure_peak_g,
-            alert_health_index: run.settings.alert_health_index,
+            settings: &run.settings,
             life_complete: true,
         };
         super::trend_plot::plot(path, &ctx, &run.points)?;

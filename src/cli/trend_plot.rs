@@ -11,7 +11,8 @@ use super::plot::register_fonts;
 use crate::io::femto::STANDARD_GRAVITY_M_S2;
 use crate::trend::baseline::Baseline;
 use crate::trend::indicators::INDICATOR_NAMES;
-use crate::trend::{AlarmStage, TrendPoint};
+use crate::trend::life::LifePrior;
+use crate::trend::{AlarmStage, TrendPoint, TrendSettings};
 use anyhow::{Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -58,7 +59,9 @@ pub struct PlotContext<'a> {
     pub title: &'a str,
     pub baseline: Option<&'a Baseline>,
     pub failure_peak_g: f64,
-    pub alert_health_index: f64,
+    /// The engine's settings: the alert level, the sustained-departure danger and its age
+    /// gate are drawn on the health index.
+    pub settings: &'a TrendSettings,
     /// The last point is the end of the life (a run to failure): the RUL's truth is
     /// drawn. Not for a bearing still running (a store, a bag).
     pub life_complete: bool,
@@ -263,7 +266,7 @@ where
     let top = his
         .iter()
         .map(|h| h.1)
-        .fold(2.0 * ctx.alert_health_index, f64::max)
+        .fold(2.0 * ctx.settings.alert_health_index, f64::max)
         * 1.1;
     let low = his.iter().map(|h| h.1).fold(-2.0, f64::min);
     let mut chart = ChartBuilder::on(area)
@@ -282,18 +285,38 @@ where
         .draw()?;
     shade_stages(&mut chart, points, (low, top))?;
     chart.draw_series(LineSeries::new(his, COLOURS[0].stroke_width(2)))?;
+    let s = ctx.settings;
     chart
         .draw_series(DashedLineSeries::new(
-            [
-                (0.0, ctx.alert_health_index),
-                (end_min, ctx.alert_health_index),
-            ],
+            [(0.0, s.alert_health_index), (end_min, s.alert_health_index)],
             8,
             6,
             BLACK.stroke_width(1),
         ))?
-        .label(format!("alert level {}", ctx.alert_health_index))
+        .label(format!("alert level {}", s.alert_health_index))
         .legend(line_key(BLACK));
+    // the sustained departure that is a danger once the bearing is as old as the first
+    // `danger_min_life_quantile` of its population got
+    let gate_min = LifePrior::new(s.prior_life_s, s.prior_life_spread)
+        .map(|life| life.age_at(s.danger_min_life_quantile) / 60.0)
+        .unwrap_or(f64::INFINITY);
+    if gate_min < end_min {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [
+                    (gate_min, s.sustained_health_index),
+                    (end_min, s.sustained_health_index),
+                ],
+                8,
+                6,
+                RED.stroke_width(1),
+            ))?
+            .label(format!(
+                "danger: median of {} points >= {} from age {gate_min:.0} min",
+                s.sustained_points, s.sustained_health_index
+            ))
+            .legend(line_key(RED));
+    }
     draw_key(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
@@ -323,9 +346,9 @@ where
     let mut chart = ChartBuilder::on(area)
         .caption(
             if life_complete {
-                "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band, truth"
+                "remaining useful life [min]: estimate (the best expected PHM 2012 accuracy; late costs 4 x early), 5-95 % band, truth"
             } else {
-                "remaining useful life [min]: estimate (20 % quantile: late costs 4 x early), 5-95 % band"
+                "remaining useful life [min]: estimate (the best expected PHM 2012 accuracy; late costs 4 x early), 5-95 % band"
             },
             ("sans-serif", 16),
         )

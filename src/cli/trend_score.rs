@@ -2,8 +2,9 @@
 //! (the last snapshot of each folder is its end of life): lead times of `alert` and
 //! `danger`, alarms in the first half, the PHM 2012 accuracy of the RUL at cuts.
 
-use super::trend::{pronostia_rpm, trend_folder, Axis, TrendArgs};
+use super::trend::{trend_folder, Axis, TrendArgs};
 use crate::evaluation::prognosis::{figures, score_life, LifeScore, PrognosisFigures};
+use crate::io::femto::pronostia_rpm;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

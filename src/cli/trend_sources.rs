@@ -81,18 +81,21 @@ pub fn trend_points(stored: &[StoredPoint], smoothing: usize) -> Vec<TrendPoint>
         .collect()
 }
 
+/// One channel's plot; `settings` the engine's (the monitor's for a bag, the defaults
+/// for a store, which does not keep them).
 fn plot_channel(
     path: &Path,
     title: &str,
     baseline: Option<&Baseline>,
     failure_peak_g: f64,
+    settings: &TrendSettings,
     points: &[TrendPoint],
 ) -> Result<()> {
     let ctx = PlotContext {
         title,
         baseline,
         failure_peak_g,
-        alert_health_index: defaults().alert_health_index,
+        settings,
         life_complete: false,
     };
     plot(path, &ctx, points)?;
@@ -138,6 +141,7 @@ pub fn show_store(args: &TrendArgs, db: &Path) -> Result<()> {
                 &title,
                 baseline.as_ref(),
                 args.failure_peak_g,
+                &defaults(),
                 &points,
             )?;
         }
@@ -230,7 +234,14 @@ pub fn run_bag(args: &TrendArgs, bag_path: &Path) -> Result<()> {
                 settings.trend_interval_s
             );
             let g = failure / crate::io::femto::STANDARD_GRAVITY_M_S2;
-            plot_channel(&path, &title, baseline.as_ref(), g, points)?;
+            plot_channel(
+                &path,
+                &title,
+                baseline.as_ref(),
+                g,
+                &settings.trend(),
+                points,
+            )?;
         }
     }
     Ok(())

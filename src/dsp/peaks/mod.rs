@@ -62,38 +62,59 @@ impl HannSamples {
 
     /// The windowed DTFT's amplitude at each of `hz`.
     fn amplitudes(&self, fs: f64, hz: &[f64]) -> Vec<f64> {
+        self.amplitudes_with(fs, hz, true)
+    }
+
+    /// [`Self::amplitudes`], in AVX2 + FMA vectors when `vectors` and the CPU has them,
+    /// else the portable loop (the two agree to rounding: the same recurrence).
+    fn amplitudes_with(&self, fs: f64, hz: &[f64], vectors: bool) -> Vec<f64> {
         if self.windowed.len() < 2 || fs.is_nan() || fs <= 0.0 {
             return vec![0.0; hz.len()];
         }
-        #[cfg(target_arch = "x86_64")]
-        if crate::dsp::has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
-            return unsafe { tone_passes_avx2_fma(self, fs, hz) };
+        let mut out = Vec::with_capacity(hz.len());
+        for chunk in hz.chunks(TONES_PER_PASS) {
+            let coeff = resonator_coefficients(fs, chunk);
+            let (s1, s2) = self.resonate(&coeff, chunk.len(), vectors);
+            // the window's sum, n / 2, is > 0 here (n >= 2)
+            out.extend((0..chunk.len()).map(|k| {
+                let power = s1[k] * s1[k] + s2[k] * s2[k] - coeff[k] * s1[k] * s2[k];
+                2.0 * power.max(0.0).sqrt() / self.gain
+            }));
         }
-        tone_passes(self, fs, hz)
+        out
     }
-}
 
-/// [`tone_passes`] with AVX2 + FMA vectors: four resonators per register, up to four
-/// registers in flight per pass (the same recurrence and the same sums as
-/// [`tone_passes`], so the two agree to rounding). Safety: the CPU must have both.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn tone_passes_avx2_fma(samples: &HannSamples, fs: f64, hz: &[f64]) -> Vec<f64> {
-    let mut out = Vec::with_capacity(hz.len());
-    for chunk in hz.chunks(TONES_PER_PASS) {
-        let coeff = resonator_coefficients(fs, chunk);
-        let (s1, s2) = match chunk.len().div_ceil(4) {
-            1 => resonate_avx2_fma::<1>(&samples.windowed, &coeff),
-            2 => resonate_avx2_fma::<2>(&samples.windowed, &coeff),
-            3 => resonate_avx2_fma::<3>(&samples.windowed, &coeff),
-            _ => resonate_avx2_fma::<4>(&samples.windowed, &coeff),
-        };
-        out.extend(
-            (0..chunk.len()).map(|k| resonator_amplitude(s1[k], s2[k], coeff[k], samples.gain)),
-        );
+    /// The first `lines` resonators of `coeff` over the windowed samples, in one pass:
+    /// their last two states.
+    fn resonate(
+        &self,
+        coeff: &[f64; TONES_PER_PASS],
+        lines: usize,
+        vectors: bool,
+    ) -> ([f64; TONES_PER_PASS], [f64; TONES_PER_PASS]) {
+        #[cfg(target_arch = "x86_64")]
+        if vectors && crate::dsp::has_avx2_fma() {
+            let w = &self.windowed;
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return unsafe {
+                match lines.div_ceil(4) {
+                    1 => resonate_avx2_fma::<1>(w, coeff),
+                    2 => resonate_avx2_fma::<2>(w, coeff),
+                    3 => resonate_avx2_fma::<3>(w, coeff),
+                    _ => resonate_avx2_fma::<4>(w, coeff),
+                }
+            };
+        }
+        let (mut s1, mut s2) = ([0.0_f64; TONES_PER_PASS], [0.0_f64; TONES_PER_PASS]);
+        for &wx in &self.windowed {
+            for k in 0..lines.min(TONES_PER_PASS) {
+                let s0 = wx + coeff[k] * s1[k] - s2[k];
+                s2[k] = s1[k];
+                s1[k] = s0;
+            }
+        }
+        (s1, s2)
     }
-    out
 }
 
 /// `2 cos(2 pi f / fs)` of each line, padded with zeros to [`TONES_PER_PASS`].
@@ -105,17 +126,8 @@ fn resonator_coefficients(fs: f64, hz: &[f64]) -> [f64; TONES_PER_PASS] {
     coeff
 }
 
-/// The windowed DTFT's amplitude from a resonator's last two states.
-fn resonator_amplitude(s1: f64, s2: f64, coeff: f64, gain: f64) -> f64 {
-    let power = s1 * s1 + s2 * s2 - coeff * s1 * s2;
-    if gain <= 0.0 {
-        0.0
-    } else {
-        2.0 * power.max(0.0).sqrt() / gain
-    }
-}
-
-/// The resonators of the first `4 V` coefficients over `windowed`: their last two states.
+/// The resonators of the first `4 V` coefficients over `windowed` in AVX2 + FMA vectors,
+/// four per register: their last two states. Safety: the CPU must have both.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn resonate_avx2_fma<const V: usize>(
@@ -150,26 +162,6 @@ unsafe fn resonate_avx2_fma<const V: usize>(
         }
     }
     (out1, out2)
-}
-
-/// Every chunk of up to sixteen lines in one pass each (the portable build).
-fn tone_passes(samples: &HannSamples, fs: f64, hz: &[f64]) -> Vec<f64> {
-    let mut out = Vec::with_capacity(hz.len());
-    for chunk in hz.chunks(TONES_PER_PASS) {
-        let coeff = resonator_coefficients(fs, chunk);
-        let (mut s1, mut s2) = ([0.0_f64; TONES_PER_PASS], [0.0_f64; TONES_PER_PASS]);
-        for &wx in &samples.windowed {
-            for k in 0..chunk.len() {
-                let s0 = wx + coeff[k] * s1[k] - s2[k];
-                s2[k] = s1[k];
-                s1[k] = s0;
-            }
-        }
-        out.extend(
-            (0..chunk.len()).map(|k| resonator_amplitude(s1[k], s2[k], coeff[k], samples.gain)),
-        );
-    }
-    out
 }
 
 /// Points of the windowed DTFT read per narrowing pass of [`refine_peak`].

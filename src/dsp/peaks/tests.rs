@@ -56,7 +56,7 @@ fn the_portable_and_the_cpu_specific_builds_agree() {
     let fs = 12_000.0;
     let x = crate::dsp::synthetic::white_noise(12_000, 1.0, 12);
     let hz: Vec<f64> = (1..=21).map(|k| 13.7 * k as f64).collect();
-    let portable = tone_passes(&HannSamples::of(&x), fs, &hz);
+    let portable = HannSamples::of(&x).amplitudes_with(fs, &hz, false);
     for (a, b) in tone_amplitudes(&x, fs, &hz).iter().zip(&portable) {
         assert!((a - b).abs() <= 1e-9 * b.max(1e-3), "{a} vs {b}");
     }
