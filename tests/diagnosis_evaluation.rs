@@ -53,12 +53,22 @@ fn the_dev_set_scoreboard_holds_its_floors() {
         all.healthy_none, all.healthy_checks,
         "healthy checks not `none`"
     );
-    // measured (session 13, 70 records): right 49, IR 21/21, OR 27/34, ball 1/15 (fan-end
-    // B014 2 HP, 288: the cage-rate comb with 2 x BSF and its +FTF sideband)
-    at_least("all right", all.right, 49);
+    // measured (session 15, 70 records): right 50, IR 21/21, OR 27/34, ball 2/15: fan-end
+    // B014 2 HP, 288 (the cage-rate comb with 2 x BSF and its +FTF sideband, session 13)
+    // and drive-end B021 0 HP, 222 (2 x BSF at z 24 past the single-line threshold 14.8,
+    // its 2nd harmonic at z 7.7 past the conditional 5.7)
+    at_least("all right", all.right, 50);
     at_least("inner race right", recall(all, Fault::InnerRace).0, 21);
     at_least("outer race right", recall(all, Fault::OuterRace).0, 27);
-    at_least("ball right", recall(all, Fault::Ball).0, 1);
+    at_least("ball right", recall(all, Fault::Ball).0, 2);
+    let named = |path: &str| {
+        board
+            .results
+            .iter()
+            .find(|r| r.case.path.ends_with(path) && r.case.kind == CaseKind::Fault)
+            .and_then(|r| r.verdict)
+    };
+    assert_eq!(named("_222.mat"), Some(Fault::Ball), "drive-end ball 222");
     let part = |p: Part| {
         &board
             .parts
@@ -69,7 +79,7 @@ fn the_dev_set_scoreboard_holds_its_floors() {
     };
     // The tuning part and the checking parts, each held.
     at_least("cwru-fe right", part(Part::CwruFanEnd).right, 28);
-    at_least("cwru-de right", part(Part::CwruDriveEnd).right, 9);
+    at_least("cwru-de right", part(Part::CwruDriveEnd).right, 10);
     at_least("mfpt right", part(Part::Mfpt).right, 12);
     // The investigated drive-end channels carry their localisation evidence.
     let investigated: Vec<_> = board

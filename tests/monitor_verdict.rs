@@ -87,18 +87,33 @@ fn the_monitor_scoreboard_holds_its_floors() {
     // join none). Session 12 (diagnose right on 48): held 47, disagree 2; before
     // the long block: held 46, disagree 3 (dev set 144, drive end, outer race: `none` on
     // every hop).
+    // Session 15: diagnose right on 50, held 47, disagree 4: the new one is drive-end
+    // ball 222, named by diagnose on the whole 10.17 s record (2 x BSF at z 24 on the
+    // pre-whitened path) but by none of the monitor's long blocks: they are diagnosed at
+    // 2, 4, 8 and 10 s and then straddle the replay's join, and two in a row must agree
+    // (measured with `bearing diagnose` on slices: the first 8 s none, the first 9 and
+    // 10 s ball, 9 s from 0.5 s none): a ball this close to its threshold needs more than
+    // one record's length for the monitor to latch it.
     at_least("held by the monitor", all.held, 47);
     assert!(
-        all.disagree <= 3,
+        all.disagree <= 4,
         "{} records disagree with diagnose",
         all.disagree
     );
-    // The checking parts, each held where diagnose is right: drive end and MFPT.
+    // The checking parts, each held where diagnose is right: drive end (but 222, above)
+    // and MFPT.
     let de = part(&board, Part::CwruDriveEnd);
-    at_least("cwru-de diagnose right", de.diagnosis_right, 9);
-    assert_eq!(
-        de.held, de.diagnosis_right,
-        "cwru-de: the monitor loses a record diagnose names"
+    at_least("cwru-de diagnose right", de.diagnosis_right, 10);
+    let lost: Vec<&str> = board
+        .results
+        .iter()
+        .filter(|r| r.case.part == Part::CwruDriveEnd && r.diagnosis_right())
+        .filter(|r| !r.holds(r.case.truth))
+        .map(|r| r.case.path.as_str())
+        .collect();
+    assert!(
+        lost.iter().all(|p| p.ends_with("_222.mat")),
+        "cwru-de: the monitor loses a record diagnose names: {lost:?}"
     );
     let mfpt = part(&board, Part::Mfpt);
     assert_eq!(mfpt.held, 12, "mfpt held");

@@ -17,6 +17,12 @@ pub struct Thresholds {
     /// Each of two lines of one family at a common slip must pass this: the pair is a
     /// false alarm with probability `false_alarm` over families x slips x line pairs.
     pub pair: f64,
+    /// A line tested at one spot, given its family's fundamental found past `single`
+    /// (the ball's 2nd harmonic at twice the fundamental found): a false alarm with
+    /// probability [`CONDITIONAL_FALSE_ALARM`] over its window's bins. One block's
+    /// spectrum only; infinite (never passed) on an average of spectra, see
+    /// [`CONDITIONAL_FALSE_ALARM`].
+    pub conditional: f64,
     /// Cells searched (bins) and slip steps, for the report.
     pub cells: f64,
     pub slip_steps: usize,
@@ -67,6 +73,18 @@ pub struct FamilyFit {
     pub slip: f64,
     pub lines: Vec<LineResult>,
 }
+
+/// False-alarm probability of one line tested at one spot, once its family's
+/// fundamental has passed the whole search's single-line threshold (see
+/// [`Thresholds::conditional`]). The search's false-alarm rate is already bounded by
+/// the fundamental; this test asks whether the line has its harmonic, which a lone tone
+/// of another source (another family's sideband, a machine frequency) does not.
+///
+/// Not applied to an average of spectra (the monitor's accumulated evidence), where the
+/// verdict must follow what one block's diagnosis says: measured on the dev set, the
+/// averaged evidence then named ball on two fan-end ball records whose whole-record
+/// diagnosis is `none` (283, 291), and on 291 it went ball, none, ball within one pass.
+pub const CONDITIONAL_FALSE_ALARM: f64 = 0.01;
 
 /// Window half-width (bins) of a line: harmonics use the configured width, sidebands
 /// and supporting lines one bin more (their spacing slips a little differently).
@@ -124,20 +142,24 @@ pub fn thresholds(
     // per-cell tail probabilities: alpha over all cells; a pair of window maxima
     let single_p = alpha / cells.max(1.0);
     let pair_p = (alpha / pair_cells.max(1.0)).sqrt() / m;
-    let (single, pair) = if averages > 1.0 {
+    let conditional_p = CONDITIONAL_FALSE_ALARM / m;
+    let (single, pair, conditional) = if averages > 1.0 {
         (
             averaged_threshold(averages, single_p),
             averaged_threshold(averages, pair_p),
+            f64::INFINITY,
         )
     } else {
         (
             (cells.max(1.0) / alpha).ln(),
             m.ln() + 0.5 * (pair_cells.max(1.0) / alpha).ln(),
+            -conditional_p.ln(),
         )
     };
     Thresholds {
         single,
         pair,
+        conditional,
         cells,
         slip_steps,
         averages: averages.max(1.0),

@@ -43,7 +43,8 @@ impl MonitorCaseResult {
         (self.second_pass().filter(|f| *f == fault).count(), n)
     }
 
-    fn holds(&self, fault: Fault) -> bool {
+    /// The monitor names `fault` on >= [`HOLD_FRACTION`] of the second pass.
+    pub fn holds(&self, fault: Fault) -> bool {
         let (k, n) = self.share(fault);
         n > 0 && k as f64 >= HOLD_FRACTION * n as f64
     }

@@ -12,6 +12,9 @@ pub struct PathVerdict {
     pub confidence: f64,
     /// Second-best family score / best family score (0 when no competitor).
     pub score_ratio: f64,
+    /// A ball named with a decisive fundamental ([`FamilyVerdict::decisive`]): the path
+    /// may name it alone (see [`super::combine_paths`]).
+    pub decisive_ball: bool,
     pub reason: String,
 }
 
@@ -67,6 +70,7 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
             fault: Fault::None,
             confidence: 1.0 - strength(top),
             score_ratio: 0.0,
+            decisive_ball: false,
             reason: "no family passes its harmonic-consistency rule".into(),
         };
     };
@@ -99,6 +103,7 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
                     fault: Fault::None,
                     confidence: 0.0,
                     score_ratio: 0.0,
+                    decisive_ball: false,
                     reason: format!(
                         "cage-rate modulation with {ball_lines} rolling-element line(s): a damaged \
                          ball (its impacts vary once per cage turn) or the cage, not named"
@@ -110,9 +115,14 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
     }
     let partner = |f: FaultFamily| cage_partner > 0.0 && f == FaultFamily::Cage;
     let score = best.score + cage_partner;
+    // cage-rate lines below the cage's own detection are part of a ball's pattern (the
+    // cage carries the damaged ball round), not a rival explanation of its lines
+    let ball_modulation = |v: &FamilyVerdict| {
+        family == FaultFamily::Ball && v.fit.family == FaultFamily::Cage && !v.detected
+    };
     let second = verdicts
         .iter()
-        .filter(|v| v.fit.family != family && !partner(v.fit.family))
+        .filter(|v| v.fit.family != family && !partner(v.fit.family) && !ball_modulation(v))
         .map(|v| v.score)
         .fold(0.0, f64::max);
     let others: Vec<&str> = verdicts
@@ -133,6 +143,7 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
             fault: Fault::None,
             confidence: 0.5 * (1.0 - strength(score)),
             score_ratio: ratio,
+            decisive_ball: false,
             reason: format!(
                 "ambiguous: {} leads, second family scores {:.0} % of it (limit {:.0} %){}",
                 family.name(),
@@ -146,21 +157,31 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
             ),
         };
     }
+    let harmonics = count_lines(best, true);
+    let supporting = count_lines(best, false);
+    let decisive_ball = family == FaultFamily::Ball && best.decisive;
+    let how = if cage_partner > 0.0 {
+        " (with its cage-rate comb)"
+    } else if family == FaultFamily::Ball && harmonics < 2 && supporting == 0 {
+        if decisive_ball {
+            " (the fundamental alone past the whole search's threshold, decisive, and its 2nd \
+             harmonic at twice its frequency)"
+        } else {
+            " (the fundamental alone past the whole search's threshold, and its 2nd harmonic \
+             at twice its frequency)"
+        }
+    } else {
+        ""
+    };
     PathVerdict {
         fault: family.into(),
         confidence: strength(score) * (1.0 - ratio),
         score_ratio: ratio,
+        decisive_ball,
         reason: format!(
-            "{} detected: {} harmonics and {} sidebands or supporting lines significant, score {:.0}{}",
+            "{} detected: {harmonics} harmonics and {supporting} sidebands or supporting lines \
+             significant, score {score:.0}{how}",
             family.name(),
-            count_lines(best, true),
-            count_lines(best, false),
-            score,
-            if cage_partner > 0.0 {
-                " (with its cage-rate comb)"
-            } else {
-                ""
-            }
         ),
     }
 }

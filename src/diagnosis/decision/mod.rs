@@ -78,7 +78,14 @@ pub struct FamilyVerdict {
     pub sidebands_found: f64,
     /// Passed the harmonic-consistency rule of its family.
     pub detected: bool,
+    /// Detected, with its fundamental (claimed by no other family) past the single-line
+    /// threshold by [`DECISIVE_MARGIN`]: alone, a false alarm of the whole search with
+    /// under 1/100 of its probability. A ball named so needs no second path.
+    pub decisive: bool,
 }
+
+/// Nats past the single-line threshold for a fundamental to be decisive: ln 100.
+pub const DECISIVE_MARGIN: f64 = 4.605_170_185_988_091;
 
 /// Halve the weight of every significant line of `fit` that lies on `comb_hz` (another
 /// family's extended comb), within `tolerance_bins` plus the comb's slip uncertainty
@@ -170,7 +177,11 @@ fn inherit_carrier_weights(fit: &mut FamilyFit) {
 /// - inner race: >= 2 harmonics, or the fundamental past the single-line threshold
 ///   plus >= 1 shaft sideband;
 /// - outer race: >= 2 harmonics;
-/// - ball: >= 3 harmonics, or >= 2 harmonics plus >= 1 FTF sideband / odd-BSF line;
+/// - ball: >= 3 harmonics, or >= 2 harmonics plus >= 1 FTF sideband / odd-BSF line, or
+///   the fundamental past the single-line threshold with its 2nd harmonic past the
+///   conditional one ([`Thresholds::conditional`]): a ball's impacts are weak and
+///   irregular (the ball's spin axis wanders, the defect enters and leaves the contact
+///   zone), so its harmonics smear and fade faster than a race fault's;
 /// - cage: >= 3 harmonics.
 ///
 /// All counts are at ONE common slip, weighted (a shared line counts 0.5, a line in
@@ -183,6 +194,12 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
     let (mut score, mut harmonic_score) = (0.0, 0.0);
     let (mut harmonics_found, mut sidebands_found) = (0.0, 0.0);
     let mut strong_fundamental = false;
+    let mut decisive_fundamental = false;
+    let second_harmonic_follows = fit.lines.iter().any(|l| {
+        matches!(l.kind, LineKind::Harmonic { h: 2 })
+            && l.weight >= 1.0
+            && l.ratio >= thresholds.conditional
+    });
     let mut unshared_harmonic = false;
     let mut first_group = false;
     for l in fit.lines.iter().filter(|l| l.significant) {
@@ -202,6 +219,7 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
                 unshared_harmonic |= l.weight >= 1.0;
                 if h == 1 && l.weight >= 1.0 && l.ratio >= thresholds.single {
                     strong_fundamental = true;
+                    decisive_fundamental = l.ratio >= thresholds.single + DECISIVE_MARGIN;
                 }
             }
             _ => sidebands_found += l.weight,
@@ -215,7 +233,9 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
             }
             FaultFamily::OuterRace => harmonics_found >= 2.0,
             FaultFamily::Ball => {
-                harmonics_found >= 3.0 || (harmonics_found >= 2.0 && sidebands_found >= 1.0)
+                harmonics_found >= 3.0
+                    || (harmonics_found >= 2.0 && sidebands_found >= 1.0)
+                    || (strong_fundamental && second_harmonic_follows)
             }
             FaultFamily::Cage => harmonics_found >= 3.0,
         };
@@ -226,5 +246,6 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
         harmonics_found,
         sidebands_found,
         detected,
+        decisive: detected && decisive_fundamental,
     }
 }

@@ -75,7 +75,10 @@ fn whitened_leader(paths: &[PathSummary]) -> Option<Fault> {
 /// - trusted paths naming two different faults -> `none` (conflict);
 /// - a fault needs two agreeing paths (the raw path's agreement counts), except an
 ///   inner- or outer-race verdict of one path that is strong and unambiguous (path
-///   confidence >= [`SINGLE_PATH_CONFIDENCE`]); a cage fault needs all paths;
+///   confidence >= [`SINGLE_PATH_CONFIDENCE`]) and a ball named with a decisive
+///   fundamental ([`PathVerdict::decisive_ball`]: a ball's harmonics fade, so its
+///   strength is one line's, which the log-scaled score does not show); a cage fault
+///   needs all paths;
 /// - confidence = mean confidence of the agreeing paths x sqrt(agreeing / run).
 pub fn combine_paths(paths: &[PathSummary]) -> (Fault, f64, String) {
     let any_whitened = paths.iter().any(|p| p.signal == PathSignal::Prewhitened);
@@ -128,8 +131,9 @@ pub fn combine_paths(paths: &[PathSummary]) -> (Fault, f64, String) {
         .collect();
     let n_run = paths.len().max(1) as f64;
     let n_agree = agreeing.len() as f64;
-    let strong_single = matches!(first.fault, Fault::InnerRace | Fault::OuterRace)
-        && named.iter().any(|p| p.confidence >= SINGLE_PATH_CONFIDENCE);
+    let strong_single = (matches!(first.fault, Fault::InnerRace | Fault::OuterRace)
+        && named.iter().any(|p| p.confidence >= SINGLE_PATH_CONFIDENCE))
+        || named.iter().any(|p| p.decisive_ball);
     let needed = match first.fault {
         Fault::Cage => paths.len(),
         _ if strong_single => 1,

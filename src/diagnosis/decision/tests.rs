@@ -13,6 +13,7 @@ fn summary(signal: PathSignal, (fault, confidence): (Fault, f64)) -> PathSummary
             fault,
             confidence,
             score_ratio: 0.0,
+            decisive_ball: false,
             reason: String::new(),
         },
         scores,
@@ -122,6 +123,7 @@ fn a_path_reason_counts_significant_lines_as_integers() {
         harmonics_found: 2.0,
         sidebands_found: 0.5,
         detected: true,
+        decisive: false,
     };
     let p = classify_path(&[v], 0.5);
     assert_eq!(p.fault, Fault::OuterRace);
@@ -170,6 +172,7 @@ fn verdict_with(
         harmonics_found: 0.0,
         sidebands_found: 0.0,
         detected,
+        decisive: false,
     }
 }
 
@@ -230,4 +233,142 @@ fn a_cage_comb_with_two_bsf_and_its_cage_sideband_is_a_ball_fault_and_a_lone_bal
     // the comb alone is the cage's
     let v = classify_path(&families(ball(&[]), quiet(FaultFamily::OuterRace)), 0.5);
     assert_eq!(v.fault, Fault::Cage, "{}", v.reason);
+}
+
+#[test]
+fn a_strong_ball_fundamental_with_its_second_harmonic_at_the_conditional_level_is_detected() {
+    use crate::diagnosis::families::LineKind::Harmonic;
+    use crate::diagnosis::search::{FamilyFit, LineResult, Thresholds};
+    // record 222's pre-whitened path: 2 x BSF at z 24.1, its 2nd harmonic at z 7.7
+    let t = Thresholds {
+        single: 14.8,
+        pair: 10.8,
+        conditional: (3.0f64 / 0.01).ln(),
+        cells: 2600.0,
+        slip_steps: 866,
+        averages: 1.0,
+    };
+    let fit = |family, h1: f64, h2: f64, h2_weight: f64| FamilyFit {
+        family,
+        expected_hz: 141.1,
+        fitted_hz: 139.8,
+        slip: 0.991,
+        lines: [(1, h1, 1.0), (2, h2, h2_weight), (3, 1.0, 1.0)]
+            .into_iter()
+            .map(|(h, ratio, weight)| LineResult {
+                label: String::new(),
+                kind: Harmonic { h },
+                expected_hz: 141.1 * h as f64,
+                found_hz: 139.8 * h as f64,
+                ratio,
+                snr_db: 10.0 * ratio.log10(),
+                amplitude: 1.0,
+                floor_amplitude: 0.1,
+                significant: ratio >= t.pair,
+                weight,
+                bin: 0,
+            })
+            .collect(),
+    };
+    let detected = |f| judge_family(f, &t).detected;
+    assert!(detected(fit(FaultFamily::Ball, 24.1, 7.7, 1.0)));
+    // decisive: the fundamental ln 100 past the single-line threshold (14.8 + 4.6)
+    assert!(judge_family(fit(FaultFamily::Ball, 24.1, 7.7, 1.0), &t).decisive);
+    let past_single_only = judge_family(fit(FaultFamily::Ball, 18.0, 7.7, 1.0), &t);
+    assert!(past_single_only.detected && !past_single_only.decisive);
+    // the 2nd harmonic below the conditional level: a lone line, not a ball
+    assert!(!detected(fit(FaultFamily::Ball, 24.1, 5.0, 1.0)));
+    // the fundamental past the pair threshold only: not strong enough alone
+    assert!(!detected(fit(FaultFamily::Ball, 13.0, 7.7, 1.0)));
+    // the 2nd harmonic on another family's comb does not follow the fundamental
+    assert!(!detected(fit(FaultFamily::Ball, 24.1, 7.7, 0.5)));
+    // the rule is the ball's: a race family needs its two significant harmonics
+    assert!(!detected(fit(FaultFamily::OuterRace, 24.1, 7.7, 1.0)));
+}
+
+#[test]
+fn the_conditional_threshold_is_one_lines_window_at_its_false_alarm_and_off_for_averages() {
+    use crate::bearing::FaultOrders;
+    use crate::diagnosis::search::{thresholds, CONDITIONAL_FALSE_ALARM};
+    use crate::diagnosis::AnalysisConfig;
+    let orders = FaultOrders {
+        ftf: 0.398,
+        bpfo: 3.585,
+        bpfi: 5.415,
+        bsf: 2.357,
+    };
+    let config = AnalysisConfig::default();
+    let at = |averages| thresholds(&orders, &FaultFamily::ALL, 29.95, 0.1, averages, &config);
+    let one = at(1.0);
+    let window = (2 * config.line_halfwidth_bins + 1) as f64;
+    assert!((one.conditional - (window / CONDITIONAL_FALSE_ALARM).ln()).abs() < 1e-12);
+    // far below the searched thresholds: the line is looked for at one spot only
+    assert!(one.conditional < 0.6 * one.pair && one.pair < one.single);
+    // an average of spectra (the monitor's evidence): never, its lines must follow the
+    // block's diagnosis
+    let averaged = at(8.0);
+    assert!(averaged.conditional.is_infinite(), "{averaged:?}");
+    assert!(
+        averaged.pair.is_finite() && averaged.pair < one.pair,
+        "{averaged:?}"
+    );
+}
+
+#[test]
+fn a_decisive_ball_path_names_the_ball_alone_and_cage_lines_below_detection_do_not_rival_it() {
+    use crate::diagnosis::families::LineKind::Harmonic;
+    use Fault::{Ball, InnerRace, None as NoFault};
+    // combination: one pre-whitened path names ball; only a decisive one suffices
+    let mut p = paths((NoFault, 0.5), (Ball, 0.4), (NoFault, 0.7));
+    assert_eq!(combine_paths(&p).0, NoFault, "a ball needs two paths");
+    p[1].verdict.decisive_ball = true;
+    let (fault, conf, reason) = combine_paths(&p);
+    assert_eq!(fault, Ball, "{reason}");
+    assert!((conf - 0.4 * (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
+    // ... but not against another trusted path's family
+    let mut conflict = paths((NoFault, 0.5), (Ball, 0.4), (InnerRace, 0.5));
+    conflict[1].verdict.decisive_ball = true;
+    assert_eq!(combine_paths(&conflict).0, NoFault);
+    // one path: a ball with a cage score of half its own, the cage not detected
+    let mut ball = verdict_with(FaultFamily::Ball, &[(Harmonic { h: 1 }, 28.8)], 2.0, true);
+    ball.decisive = true;
+    let cage = |detected| {
+        verdict_with(
+            FaultFamily::Cage,
+            &[(Harmonic { h: 2 }, 13.0)],
+            1.0,
+            detected,
+        )
+    };
+    let quiet = |f| verdict_with(f, &[], 0.0, false);
+    let families = |cage| {
+        vec![
+            quiet(FaultFamily::InnerRace),
+            quiet(FaultFamily::OuterRace),
+            ball.clone(),
+            cage,
+        ]
+    };
+    let v = classify_path(&families(cage(false)), 0.5);
+    assert_eq!(v.fault, Ball, "{}", v.reason);
+    assert!(v.decisive_ball && v.score_ratio == 0.0, "{v:?}");
+    assert!(
+        v.reason
+            .contains("alone past the whole search's threshold, decisive"),
+        "{}",
+        v.reason
+    );
+    // a detected cage is another explanation: not named
+    let v = classify_path(&families(cage(true)), 0.5);
+    assert_eq!(v.fault, NoFault, "{}", v.reason);
+    assert!(!v.decisive_ball);
+    // an inner-race score of half the ball's still rivals it
+    let mut rival = families(cage(false));
+    rival[0] = verdict_with(
+        FaultFamily::InnerRace,
+        &[(Harmonic { h: 1 }, 13.0)],
+        1.0,
+        false,
+    );
+    assert_eq!(classify_path(&rival, 0.5).fault, NoFault);
 }
