@@ -90,10 +90,10 @@ fn the_monitor_scoreboard_holds_its_floors() {
     // Session 15: diagnose right on 50, held 47, disagree 4: the new one is drive-end
     // ball 222, named by diagnose on the whole 10.17 s record (2 x BSF at z 24 on the
     // pre-whitened path) but by none of the monitor's long blocks: they are diagnosed at
-    // 2, 4, 8 and 10 s and then straddle the replay's join, and two in a row must agree
-    // (measured with `bearing diagnose` on slices: the first 8 s none, the first 9 and
-    // 10 s ball, 9 s from 0.5 s none): a ball this close to its threshold needs more than
-    // one record's length for the monitor to latch it.
+    // 2, 4 and 8 s and then at 18 s, a 10 s block across the replay's join, and two in a
+    // row must agree (measured with `bearing diagnose` on those four stretches: `none`
+    // each; the first 9 and 10 s and the last 10 s: ball): a ball this close to its
+    // threshold needs more than one record's length for the monitor to latch it.
     at_least("held by the monitor", all.held, 47);
     assert!(
         all.disagree <= 4,
