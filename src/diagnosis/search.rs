@@ -142,7 +142,6 @@ pub fn thresholds(
     // per-cell tail probabilities: alpha over all cells; a pair of window maxima
     let single_p = alpha / cells.max(1.0);
     let pair_p = (alpha / pair_cells.max(1.0)).sqrt() / m;
-    let conditional_p = CONDITIONAL_FALSE_ALARM / m;
     let (single, pair, conditional) = if averages > 1.0 {
         (
             averaged_threshold(averages, single_p),
@@ -153,7 +152,7 @@ pub fn thresholds(
         (
             (cells.max(1.0) / alpha).ln(),
             m.ln() + 0.5 * (pair_cells.max(1.0) / alpha).ln(),
-            -conditional_p.ln(),
+            (m / CONDITIONAL_FALSE_ALARM).ln(),
         )
     };
     Thresholds {

@@ -161,17 +161,15 @@ pub fn classify_path(verdicts: &[FamilyVerdict], max_score_ratio: f64) -> PathVe
     let supporting = count_lines(best, false);
     let decisive_ball = family == FaultFamily::Ball && best.decisive;
     let how = if cage_partner > 0.0 {
-        " (with its cage-rate comb)"
+        " (with its cage-rate comb)".to_string()
     } else if family == FaultFamily::Ball && harmonics < 2 && supporting == 0 {
-        if decisive_ball {
-            " (the fundamental alone past the whole search's threshold, decisive, and its 2nd \
-             harmonic at twice its frequency)"
-        } else {
-            " (the fundamental alone past the whole search's threshold, and its 2nd harmonic \
-             at twice its frequency)"
-        }
+        format!(
+            " (the fundamental alone past the whole search's threshold{}, and its 2nd \
+             harmonic at twice its frequency)",
+            if decisive_ball { ", decisive" } else { "" }
+        )
     } else {
-        ""
+        String::new()
     };
     PathVerdict {
         fault: family.into(),

@@ -173,6 +173,15 @@ fn inherit_carrier_weights(fit: &mut FamilyFit) {
     }
 }
 
+/// The 2nd harmonic of `fit`, claimed by no other family, past the conditional level.
+fn second_harmonic_follows(fit: &FamilyFit, thresholds: &Thresholds) -> bool {
+    fit.lines.iter().any(|l| {
+        matches!(l.kind, LineKind::Harmonic { h: 2 })
+            && l.weight >= 1.0
+            && l.ratio >= thresholds.conditional
+    })
+}
+
 /// Evidence and the harmonic-consistency rule of one family:
 /// - inner race: >= 2 harmonics, or the fundamental past the single-line threshold
 ///   plus >= 1 shaft sideband;
@@ -195,11 +204,6 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
     let (mut harmonics_found, mut sidebands_found) = (0.0, 0.0);
     let mut strong_fundamental = false;
     let mut decisive_fundamental = false;
-    let second_harmonic_follows = fit.lines.iter().any(|l| {
-        matches!(l.kind, LineKind::Harmonic { h: 2 })
-            && l.weight >= 1.0
-            && l.ratio >= thresholds.conditional
-    });
     let mut unshared_harmonic = false;
     let mut first_group = false;
     for l in fit.lines.iter().filter(|l| l.significant) {
@@ -235,7 +239,7 @@ pub fn judge_family(mut fit: FamilyFit, thresholds: &Thresholds) -> FamilyVerdic
             FaultFamily::Ball => {
                 harmonics_found >= 3.0
                     || (harmonics_found >= 2.0 && sidebands_found >= 1.0)
-                    || (strong_fundamental && second_harmonic_follows)
+                    || (strong_fundamental && second_harmonic_follows(&fit, thresholds))
             }
             FaultFamily::Cage => harmonics_found >= 3.0,
         };
