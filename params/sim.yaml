@@ -21,3 +21,5 @@
     frame_id: "de_accel"         # header.frame_id of the vibration batches (the sensor)
     speed_rate_hz: 10.0          # ShaftSpeed publishing rate [Hz], 0.1..1000
     tacho_pulses_per_rev: 1      # TachometerPulses on `tacho` (one message per batch, pulses at the model's shaft angle k / N), 0..1024; 0 = no tachometer
+    cage_slip_jitter: 0.01       # RMS deviation of the cage speed from its kinematic value (fraction), 0..0.1; the slip is an Ornstein-Uhlenbeck process drawn every 5 ms (seeded from seed): real balls slip, so a defect's impacts jitter by about 1 % and stay in after cepstral pre-whitening; 0 = perfectly periodic impacts, which pre-whitening removes with the discrete tones
+    cage_slip_correlation_s: 0.05 # correlation time of the cage slip's deviation [s], 0.001..100

@@ -97,3 +97,51 @@ fn simulated_healthy_bearing_is_none() {
         );
     }
 }
+
+/// The bearing_sim node's signal (its defaults with the demo's 5 um defect: 50 N, 25.6
+/// kHz, 2 m/s^2 noise), 4 s of it. With the node's cage slip jitter (1 % RMS) every path
+/// names inner race, the pre-whitened ones included: the impacts jitter, as a real
+/// bearing's do, so cepstral pre-whitening leaves them in. Without it the impacts are
+/// perfectly periodic, a comb of discrete tones, which pre-whitening removes: then the
+/// pre-whitened path sees nothing (measured: on 10 s neither does the kurtogram band,
+/// and the diagnosis, rightly not trusting the raw path alone, is `none`).
+#[test]
+fn the_simulators_cage_slip_jitter_makes_the_impacts_survive_pre_whitening() {
+    use bearing_monitor::ros::sim_node::params::SimSettings;
+    use bearing_monitor::ros::sim_node::shaft::simulate_along;
+    use bearing_monitor::ros::sim_node::{model_config, shaft_for};
+    let run = |jitter: f64| {
+        let s = SimSettings {
+            defect_um: 5.0,
+            cage_slip_jitter: jitter,
+            ..SimSettings::default()
+        };
+        let bearing = Catalog::builtin().get(&s.bearing).unwrap();
+        let batches = (4.0 * s.sample_rate) as usize / s.batch_size;
+        let x: Vec<f64> = simulate_along(
+            bearing,
+            &model_config(&s),
+            shaft_for(&s).unwrap(),
+            (s.batch_size, batches),
+            |_| s.rpm,
+        )
+        .unwrap()
+        .into_iter()
+        .flat_map(|(samples, _)| samples)
+        .collect();
+        diagnose(&s.bearing, s.rpm, &x, s.sample_rate)
+    };
+    let jittered = run(0.01);
+    assert_eq!(jittered.fault, Fault::InnerRace);
+    assert!(
+        jittered
+            .paths
+            .iter()
+            .all(|p| p.verdict.fault == Fault::InnerRace),
+        "every path"
+    );
+    let periodic = run(0.0);
+    assert_eq!(periodic.paths[0].verdict.fault, Fault::InnerRace);
+    assert_eq!(periodic.paths[1].name, "M2 prewhitened");
+    assert_eq!(periodic.paths[1].verdict.fault, Fault::None);
+}

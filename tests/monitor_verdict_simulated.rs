@@ -5,7 +5,7 @@
 //! (The recordings: tests/monitor_verdict.rs.)
 
 use bearing_monitor::bearing::Catalog;
-use bearing_monitor::model::{DefectSpec, Simulation};
+use bearing_monitor::model::Simulation;
 use bearing_monitor::monitor::ExpectationCache;
 use bearing_monitor::monitor::MonitorSettings;
 use bearing_monitor::ros::messages::builtin_interfaces::Time;
@@ -13,9 +13,9 @@ use bearing_monitor::ros::messages::diagnostic_msgs::DiagnosticStatus;
 use bearing_monitor::ros::messages::std_msgs::Header;
 use bearing_monitor::ros::messages::{FaultSeverity, ShaftSpeed, VibrationBatch};
 use bearing_monitor::ros::monitor_node::message_monitor::MessageMonitor;
-use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
 use bearing_monitor::ros::sim_node::profile::SpeedProfile;
+use bearing_monitor::ros::sim_node::{model_config, shaft_for};
 
 const START_S: f64 = 1_700_000_000.0;
 
@@ -62,21 +62,13 @@ fn run_sim_with(
     let mut sim = Simulation::new(&bearing, &model_config(s)).unwrap();
     let mut core = MessageMonitor::new(monitor, ExpectationCache::blocking()).unwrap();
     let fs = s.sample_rate;
-    let (mut t, mut rpm_now) = (0.0, s.rpm);
+    let mut shaft = shaft_for(s).unwrap();
+    let rpm_at = |t: f64| s.profile.rpm_at(t, s.rpm, s.rpm_end, s.profile_period_s);
+    let mut t = 0.0;
     let mut hops = Vec::new();
-    if s.defect_um == 0.0 {
-        sim.set_defect(None).unwrap();
-    } else {
-        sim.set_defect(Some(&DefectSpec::with_amplitude(s.defect_um * 1e-6)))
-            .unwrap();
-    }
     while t < duration_s {
-        let rpm = s.profile.rpm_at(t, s.rpm, s.rpm_end, s.profile_period_s);
-        if rpm != rpm_now {
-            sim.set_speed_rpm(rpm).unwrap();
-            rpm_now = rpm;
-        }
-        let signals = sim.advance(s.batch_size).unwrap();
+        let (signals, _) = shaft.advance(&mut sim, s.batch_size, rpm_at).unwrap();
+        let rpm_now = rpm_at(t + s.batch_size as f64 / fs);
         let speed = ShaftSpeed {
             header: Header::new(Time::from_nanos(((START_S + t) * 1e9) as i64), "shaft"),
             rpm: rpm_now,

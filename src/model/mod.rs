@@ -50,6 +50,7 @@ pub mod expected_lines;
 pub mod integrate;
 pub mod params;
 pub mod simulate;
+pub mod slip_jitter;
 
 pub use contact::{hertz_stiffness, ContactStiffness};
 pub use defect::{Defect, DefectExtent, DefectProfile, DefectSpec};
@@ -64,3 +65,4 @@ pub use params::{
     IntegratorConfig, ModelConfig, ModelKind, NoiseParams, OperatingPoint, StepControl,
 };
 pub use simulate::{simulate, simulate_with_progress, Response, Signals, Simulation};
+pub use slip_jitter::CageSlipJitter;

@@ -212,6 +212,23 @@ impl Simulation {
         Ok(())
     }
 
+    /// From now on the cage turns at `slip` x its kinematic speed (the balls slip on the
+    /// races: real bearings run 1-2 % slow, and the slip wanders; see
+    /// [`crate::model::slip_jitter`]). Angles stay continuous.
+    pub fn set_cage_slip(&mut self, slip: f64) -> Result<(), ModelError> {
+        if !(0.5..=1.5).contains(&slip) {
+            return Err(ModelError::InvalidParameter {
+                name: "cage_slip",
+                requirement: "0.5 ..= 1.5 (cage speed / kinematic cage speed)",
+                value: slip,
+            });
+        }
+        let t = self.t;
+        self.dynamics.drive_mut().kinematics.set_cage_slip(t, slip);
+        self.invalidate();
+        Ok(())
+    }
+
     /// From now on carry `load_n` along +y.
     pub fn set_radial_load_n(&mut self, load_n: f64) -> Result<(), ModelError> {
         positive("radial_load_n", load_n)?;

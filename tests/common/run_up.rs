@@ -1,12 +1,15 @@
 //! The simulated run-up of issue 14: 600 -> 1800 r/min in 10 s with a 20 um inner-race
 //! defect (200 N, 0.5 m/s^2 noise, 25.6 kHz), simulated as the bearing_sim node does
 //! (the model's shaft angle is the integral of the speed; tachometer pulses, once per
-//! turn, from that angle).
+//! turn, from that angle). Without cage slip jitter (`cage_slip_jitter` 0): these tests
+//! measure how well the speed and the orders follow the shaft, and a wandering cage
+//! speed moves BPFI off the shaft's orders (1 % RMS smears the 5.4th order over ~0.05
+//! orders), which is the slip's effect, not the tracking's.
 
 use bearing_monitor::bearing::Catalog;
-use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
 use bearing_monitor::ros::sim_node::shaft::simulate_along;
+use bearing_monitor::ros::sim_node::{model_config, shaft_for};
 
 /// Sample rate [Hz].
 pub const FS: f64 = 25_600.0;
@@ -32,6 +35,7 @@ pub fn simulate_run_up_with_defect(batch: usize, defect_um: f64) -> Vec<(Vec<f64
         defect_um,
         noise_rms_m_s2: 0.5,
         sample_rate: FS,
+        cage_slip_jitter: 0.0,
         ..SimSettings::default()
     };
     let bearing = Catalog::builtin().get(&settings.bearing).unwrap();
@@ -39,7 +43,7 @@ pub fn simulate_run_up_with_defect(batch: usize, defect_um: f64) -> Vec<(Vec<f64
     simulate_along(
         bearing,
         &model_config(&settings),
-        1,
+        shaft_for(&settings).unwrap(),
         (batch, batches),
         run_up_rpm,
     )

@@ -27,9 +27,11 @@ pub struct Kinematics {
     cage_angle0: f64,
     /// Shaft speed omega_s [rad/s].
     pub shaft_rad_s: f64,
-    /// Cage speed omega_c = omega_s (1 - gamma) / 2 [rad/s].
+    /// Cage speed omega_c = slip x omega_s (1 - gamma) / 2 [rad/s].
     pub cage_rad_s: f64,
     gamma: f64,
+    /// Cage speed / its kinematic (rolling without slip) value; 1 by default.
+    cage_slip: f64,
 }
 
 impl Kinematics {
@@ -42,6 +44,7 @@ impl Kinematics {
             shaft_rad_s: 0.0,
             cage_rad_s: 0.0,
             gamma,
+            cage_slip: 1.0,
         };
         k.set_speed(0.0, rpm);
         k
@@ -80,7 +83,15 @@ impl Kinematics {
         self.shaft_angle0 = s.rem_euclid(TAU);
         self.cage_angle0 = c.rem_euclid(TAU);
         self.shaft_rad_s = rpm / 60.0 * TAU;
-        self.cage_rad_s = 0.5 * self.shaft_rad_s * (1.0 - self.gamma);
+        self.cage_rad_s = self.cage_slip * 0.5 * self.shaft_rad_s * (1.0 - self.gamma);
+    }
+
+    /// From `t` on, the cage turns at `slip` x its kinematic speed (angles stay
+    /// continuous; later speed changes keep the slip).
+    pub fn set_cage_slip(&mut self, t: f64, slip: f64) {
+        let rpm = self.shaft_rad_s / TAU * 60.0;
+        self.cage_slip = slip;
+        self.set_speed(t, rpm);
     }
 }
 
@@ -210,6 +221,19 @@ mod tests {
         assert!((before.1.rem_euclid(TAU) - after.1).abs() < 1e-12);
         assert!((k.shaft_rad_s - 40.0 * PI).abs() < 1e-12);
         assert!((k.cage_rad_s - 20.0 * PI * 0.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cage_slip_scales_the_cage_speed_only_and_survives_a_speed_change() {
+        let mut k = Kinematics::new(600.0, 0.3);
+        let before = k.angles(0.2);
+        k.set_cage_slip(0.2, 0.99);
+        let after = k.angles(0.2);
+        assert!((before.1.rem_euclid(TAU) - after.1).abs() < 1e-12);
+        assert!((k.shaft_rad_s - 20.0 * PI).abs() < 1e-12);
+        assert!((k.cage_rad_s - 0.99 * 10.0 * PI * 0.7).abs() < 1e-12);
+        k.set_speed(0.3, 1200.0);
+        assert!((k.cage_rad_s - 0.99 * 20.0 * PI * 0.7).abs() < 1e-12);
     }
 
     #[test]

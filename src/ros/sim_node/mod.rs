@@ -16,7 +16,9 @@ use anyhow::Context as _;
 use ros2_client::ParameterValue;
 
 use crate::bearing::Catalog;
-use crate::model::{DefectSpec, HousingParams, ModelConfig, ModelKind, Simulation};
+use crate::model::{
+    CageSlipJitter, DefectSpec, HousingParams, ModelConfig, ModelError, ModelKind, Simulation,
+};
 use crate::ros::args::RosArgs;
 use crate::ros::endpoints::{announce_ready, publisher};
 use crate::ros::messages::builtin_interfaces::Time;
@@ -40,6 +42,21 @@ pub fn model_config(s: &SimSettings) -> ModelConfig {
     c.defect = (s.defect_um > 0.0).then(|| DefectSpec::with_amplitude(s.defect_um * 1e-6));
     c
 }
+
+/// The simulated shaft of `s`: its tachometer and its cage slip jitter (seeded from
+/// `seed`, apart from the sensor noise's stream).
+pub fn shaft_for(s: &SimSettings) -> Result<shaft::SimulatedShaft, ModelError> {
+    let jitter = CageSlipJitter::new(
+        s.cage_slip_jitter,
+        s.cage_slip_correlation_s,
+        s.seed.wrapping_add(SLIP_SEED_OFFSET),
+    )?;
+    Ok(shaft::SimulatedShaft::new(s.tacho_pulses_per_rev).with_slip_jitter(jitter))
+}
+
+/// Added to `seed` for the slip jitter's generator, so that it does not replay the
+/// sensor noise's numbers.
+const SLIP_SEED_OFFSET: u64 = 0x5EED_CA6E;
 
 /// Runs the simulator for `duration_s` (0: until stopped).
 pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()> {
@@ -68,7 +85,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
         publisher::<ShaftSpeed>(&mut node, &setup, ros, "shaft_speed", &qos::sensor_data())?;
     let tacho =
         publisher::<TachometerPulses>(&mut node, &setup, ros, "tacho", &qos::sensor_data())?;
-    let mut shaft = shaft::SimulatedShaft::new(start.tacho_pulses_per_rev);
+    let mut shaft = shaft_for(&start).context("cage slip jitter")?;
     let rt = runtime(1)?;
     spawn_spinner(&rt, &mut node)?;
     announce_ready(&node, "");
@@ -98,6 +115,9 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             let n = s.batch_size;
             let t_gen = Instant::now();
             shaft.pulses_per_rev = s.tacho_pulses_per_rev;
+            if let Some(j) = shaft.slip_jitter.as_mut() {
+                j.set(s.cage_slip_jitter, s.cage_slip_correlation_s)?;
+            }
             let (signals, pulses) = shaft.advance(&mut sim, n, rpm_at)?;
             gen_s += t_gen.elapsed().as_secs_f64();
             let stamp = Time::from_nanos(t0_ns + (t_sim * 1e9) as i64);

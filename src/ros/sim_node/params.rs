@@ -25,6 +25,8 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("frame_id", Str("de_accel".into())),
         ("speed_rate_hz", Double(10.0)),
         ("tacho_pulses_per_rev", Integer(1)),
+        ("cage_slip_jitter", Double(0.01)),
+        ("cage_slip_correlation_s", Double(0.05)),
     ]
 }
 
@@ -49,6 +51,8 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("tacho_pulses_per_rev", Integer(n)) if !(0..=1024).contains(n) => Err(format!(
             "tacho_pulses_per_rev must be 0 (no tachometer) ..= 1024, got {n}"
         )),
+        ("cage_slip_jitter", Double(v)) => range(name, *v, 0.0, 0.1),
+        ("cage_slip_correlation_s", Double(v)) => range(name, *v, 1e-3, 100.0),
         _ => Ok(()),
     }
 }
@@ -88,6 +92,10 @@ pub struct SimSettings {
     pub speed_rate_hz: f64,
     /// Tachometer pulses per revolution on `tacho` (0: none published).
     pub tacho_pulses_per_rev: u32,
+    /// RMS deviation of the cage slip from 1 (0: the kinematic cage speed).
+    pub cage_slip_jitter: f64,
+    /// Correlation time of the cage slip's deviation [s].
+    pub cage_slip_correlation_s: f64,
 }
 
 impl Default for SimSettings {
@@ -109,6 +117,8 @@ impl Default for SimSettings {
             frame_id: String::new(),
             speed_rate_hz: 1.0,
             tacho_pulses_per_rev: 0,
+            cage_slip_jitter: 0.0,
+            cage_slip_correlation_s: 1.0,
         };
         for (n, v) in declared() {
             s.apply(n, &v);
@@ -143,6 +153,8 @@ impl NodeSettings for SimSettings {
             ("tacho_pulses_per_rev", Integer(n)) => {
                 self.tacho_pulses_per_rev = (*n).clamp(0, 1024) as u32
             }
+            ("cage_slip_jitter", Double(v)) => self.cage_slip_jitter = *v,
+            ("cage_slip_correlation_s", Double(v)) => self.cage_slip_correlation_s = *v,
             _ => {}
         }
     }
@@ -156,3 +168,53 @@ pub const START_ONLY: [&str; 5] = [
     "noise_rms_m_s2",
     "housing",
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ParameterValue::{Boolean, Double, Integer, String as Str};
+
+    /// params/sim.yaml, the file the README and the launch scripts give the node.
+    const SIM_YAML: &str = include_str!("../../../params/sim.yaml");
+
+    #[test]
+    fn defaults_pass_and_bad_values_are_refused_with_their_name() {
+        for (name, value) in declared() {
+            assert_eq!(validate(name, &value), Ok(()), "{name}");
+        }
+        for (name, bad) in [
+            ("cage_slip_jitter", Double(0.2)),
+            ("cage_slip_jitter", Double(-0.01)),
+            ("cage_slip_correlation_s", Double(0.0)),
+            ("defect_um", Double(-1.0)),
+            ("batch_size", Integer(10)),
+        ] {
+            let e = validate(name, &bad).unwrap_err();
+            assert!(e.contains(name), "{e}");
+        }
+        let s = SimSettings::default();
+        assert_eq!((s.cage_slip_jitter, s.cage_slip_correlation_s), (0.01, 0.05));
+    }
+
+    #[test]
+    fn the_parameter_file_sets_every_parameter_and_the_node_defaults_but_the_defect() {
+        let doc: serde_norway::Value = serde_norway::from_str(SIM_YAML).unwrap();
+        let file = &doc["/**"]["ros__parameters"];
+        let names: Vec<&str> = declared().iter().map(|(n, _)| *n).collect();
+        for (name, default) in declared() {
+            let v = &file[name];
+            let same = match &default {
+                Double(d) => v.as_f64() == Some(*d),
+                Integer(i) => v.as_i64() == Some(*i),
+                Boolean(b) => v.as_bool() == Some(*b),
+                Str(s) => v.as_str() == Some(s.as_str()),
+                _ => false,
+            };
+            // the file runs the demo: a 5 um defect on the node's healthy default
+            assert!(same || name == "defect_um", "{name}: file {v:?}, node {default:?}");
+        }
+        assert_eq!(file["defect_um"].as_f64(), Some(5.0));
+        let listed = file.as_mapping().map_or(0, |m| m.len());
+        assert_eq!(listed, names.len(), "params/sim.yaml sets a parameter the node lacks");
+    }
+}

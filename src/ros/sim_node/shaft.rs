@@ -2,10 +2,12 @@
 //! at the profile's speed at the chunk's middle, so that the model's shaft angle (its
 //! phase accumulators stay continuous across speed changes) is the integral of the
 //! profile's speed to O(chunk^2); and the tachometer pulses that angle produces.
+//! Optionally the cage slip wanders chunk by chunk ([`CageSlipJitter`]), as a real
+//! bearing's does, so that a defect's impacts are not perfectly periodic.
 //! No ROS here: the node publishes what this returns.
 
 use crate::bearing::Bearing;
-use crate::model::{ModelConfig, ModelError, Signals, Simulation};
+use crate::model::{CageSlipJitter, ModelConfig, ModelError, Signals, Simulation};
 
 /// Longest stretch simulated at one speed [s] (5 ms: at a 2 rev/s^2 run-up the angle is
 /// then off the exact integral by ~1e-5 rev).
@@ -22,6 +24,8 @@ pub struct SimulatedShaft {
     pub pulses_per_rev: u32,
     /// Speed of the last chunk [r/min].
     pub rpm: f64,
+    /// The cage slip's random walk, drawn once per chunk (`None`: the kinematic speed).
+    pub slip_jitter: Option<CageSlipJitter>,
 }
 
 impl SimulatedShaft {
@@ -31,7 +35,14 @@ impl SimulatedShaft {
             angle_rev: 0.0,
             pulses_per_rev,
             rpm: f64::NAN,
+            slip_jitter: None,
         }
+    }
+
+    /// The same with the cage slip drawn from `jitter` once per chunk.
+    pub fn with_slip_jitter(mut self, jitter: CageSlipJitter) -> SimulatedShaft {
+        self.slip_jitter = Some(jitter);
+        self
     }
 
     /// Advance `sim` by `n` samples with the speed `rpm_at(t)` [r/min]: returns the
@@ -59,6 +70,9 @@ impl SimulatedShaft {
             if rpm != self.rpm {
                 sim.set_speed_rpm(rpm)?;
                 self.rpm = rpm;
+            }
+            if let Some(jitter) = self.slip_jitter.as_mut().filter(|j| j.rms > 0.0) {
+                sim.set_cage_slip(jitter.advance(m as f64 / fs))?;
             }
             out.extend(&sim.advance(m)?);
             let dt = sim.time_s() - start;
@@ -91,16 +105,16 @@ pub type Batch = (Vec<f64>, Vec<f64>);
 
 /// The model of `bearing` under `config` along the speed `rpm_at(t)` [r/min], in
 /// `batches` batches of `n` samples: each batch's measured samples and the tachometer
-/// pulse times [s] that fell in it (`pulses_per_rev` per turn), as the node publishes them.
+/// pulse times [s] that fell in it (`shaft`'s pulses per turn, its slip jitter), as the
+/// node publishes them.
 pub fn simulate_along(
     bearing: &Bearing,
     config: &ModelConfig,
-    pulses_per_rev: u32,
+    mut shaft: SimulatedShaft,
     (n, batches): (usize, usize),
     rpm_at: impl Fn(f64) -> f64,
 ) -> Result<Vec<Batch>, ModelError> {
     let mut sim = Simulation::new(bearing, config)?;
-    let mut shaft = SimulatedShaft::new(pulses_per_rev);
     (0..batches)
         .map(|_| {
             let (signals, pulses) = shaft.advance(&mut sim, n, &rpm_at)?;
