@@ -193,7 +193,10 @@ mod tests {
             assert!(e.contains(name), "{e}");
         }
         let s = SimSettings::default();
-        assert_eq!((s.cage_slip_jitter, s.cage_slip_correlation_s), (0.01, 0.05));
+        assert_eq!(
+            (s.cage_slip_jitter, s.cage_slip_correlation_s),
+            (0.01, 0.05)
+        );
     }
 
     #[test]
@@ -211,10 +214,17 @@ mod tests {
                 _ => false,
             };
             // the file runs the demo: a 5 um defect on the node's healthy default
-            assert!(same || name == "defect_um", "{name}: file {v:?}, node {default:?}");
+            assert!(
+                same || name == "defect_um",
+                "{name}: file {v:?}, node {default:?}"
+            );
         }
         assert_eq!(file["defect_um"].as_f64(), Some(5.0));
         let listed = file.as_mapping().map_or(0, |m| m.len());
-        assert_eq!(listed, names.len(), "params/sim.yaml sets a parameter the node lacks");
+        assert_eq!(
+            listed,
+            names.len(),
+            "params/sim.yaml sets a parameter the node lacks"
+        );
     }
 }
