@@ -14,9 +14,9 @@ use bearing_monitor::dsp::speed_estimate::{
     estimate_shaft_speed, estimate_speed, Ridge, SpeedSearch,
 };
 use bearing_monitor::io::read_recording;
-use bearing_monitor::ros::sim_node::model_config;
 use bearing_monitor::ros::sim_node::params::SimSettings;
 use bearing_monitor::ros::sim_node::shaft::simulate_along;
+use bearing_monitor::ros::sim_node::{model_config, shaft_for};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -119,14 +119,23 @@ fn simulated_run_up() -> anyhow::Result<()> {
         defect_um: 20.0,
         noise_rms_m_s2: 0.5,
         sample_rate: fs,
+        tacho_pulses_per_rev: 0,
+        // as tests/common/run_up.rs: the tracker against the shaft, without cage slip
+        cage_slip_jitter: 0.0,
         ..SimSettings::default()
     };
     let bearing = Catalog::builtin().get(&settings.bearing)?;
-    let samples: Vec<f64> =
-        simulate_along(bearing, &model_config(&settings), 0, (2560, 100), rpm_at)?
-            .into_iter()
-            .flat_map(|(x, _)| x)
-            .collect();
+    let shaft = shaft_for(&settings)?;
+    let samples: Vec<f64> = simulate_along(
+        bearing,
+        &model_config(&settings),
+        shaft,
+        (2560, 100),
+        rpm_at,
+    )?
+    .into_iter()
+    .flat_map(|(x, _)| x)
+    .collect();
     let (n, hop) = (25_600, 6_400);
     let mut tracker = SpeedTracker::new(SpeedSearch::around(10.0));
     let (mut errors, mut windows) = (Vec::new(), 0);
