@@ -24,8 +24,11 @@ pub struct SimulatedShaft {
     pub pulses_per_rev: u32,
     /// Speed of the last chunk [r/min].
     pub rpm: f64,
-    /// The cage slip's random walk, drawn once per chunk (`None`: the kinematic speed).
+    /// The cage slip's random walk, drawn once per chunk (`None`, or an RMS of 0: the
+    /// kinematic speed).
     pub slip_jitter: Option<CageSlipJitter>,
+    /// The cage slip the model runs at (cage speed / kinematic cage speed).
+    pub cage_slip: f64,
 }
 
 impl SimulatedShaft {
@@ -36,6 +39,7 @@ impl SimulatedShaft {
             pulses_per_rev,
             rpm: f64::NAN,
             slip_jitter: None,
+            cage_slip: 1.0,
         }
     }
 
@@ -71,8 +75,17 @@ impl SimulatedShaft {
                 sim.set_speed_rpm(rpm)?;
                 self.rpm = rpm;
             }
-            if let Some(jitter) = self.slip_jitter.as_mut().filter(|j| j.rms > 0.0) {
-                sim.set_cage_slip(jitter.advance(m as f64 / fs))?;
+            if let Some(jitter) = self.slip_jitter.as_mut() {
+                // an RMS set to 0 while running returns the cage to its kinematic speed
+                let slip = if jitter.rms > 0.0 {
+                    jitter.advance(m as f64 / fs)
+                } else {
+                    1.0
+                };
+                if slip != self.cage_slip {
+                    sim.set_cage_slip(slip)?;
+                    self.cage_slip = slip;
+                }
             }
             out.extend(&sim.advance(m)?);
             let dt = sim.time_s() - start;
@@ -126,6 +139,32 @@ pub fn simulate_along(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cage_slip_wanders_and_returns_to_one_when_its_rms_is_set_to_zero() {
+        let bearing = crate::bearing::Catalog::builtin().get("SKF-6205").unwrap();
+        let mut config = ModelConfig::at(1797.0, 50.0);
+        config.model = crate::model::ModelKind::Reduced;
+        config.output.sample_rate_hz = 5000.0;
+        let mut sim = Simulation::new(bearing, &config).unwrap();
+        let jitter = CageSlipJitter::new(0.01, 0.05, 1).unwrap();
+        let mut shaft = SimulatedShaft::new(0).with_slip_jitter(jitter);
+        let cage_speed = |sim: &Simulation| sim.dynamics().drive().kinematics.cage_rad_s;
+        let mut slips = Vec::new();
+        for _ in 0..20 {
+            shaft.advance(&mut sim, 100, |_| 1797.0).unwrap();
+            slips.push(shaft.cage_slip);
+        }
+        assert!(slips.windows(2).all(|w| w[0] != w[1]), "{slips:?}");
+        assert!(slips.iter().all(|s| (s - 1.0).abs() <= 0.04), "{slips:?}");
+        let kinematic = cage_speed(&sim) / shaft.cage_slip;
+        if let Some(j) = shaft.slip_jitter.as_mut() {
+            j.set(0.0, 0.05).unwrap();
+        }
+        shaft.advance(&mut sim, 100, |_| 1797.0).unwrap();
+        assert_eq!(shaft.cage_slip, 1.0);
+        assert!((cage_speed(&sim) / kinematic - 1.0).abs() < 1e-12);
+    }
     use crate::bearing::Catalog;
     use crate::dsp::order_tracking::profile_from_pulses;
     use crate::model::{ModelConfig, ModelKind};
