@@ -11,7 +11,8 @@
     profile: "constant"          # speed profile: constant | ramp (rpm -> rpm_end over profile_period_s) | steps (alternate every profile_period_s) | run_up_coast_down (rpm -> rpm_end -> rpm, each leg profile_period_s, repeating); the model's shaft angle is the integral of the speed (5 ms chunks)
     profile_period_s: 10.0       # ramp duration, step length or run-up leg [s], 0.01..1e6
     load_n: 50.0                 # radial load [N], 1e-3..1e6
-    defect_um: 5.0               # inner-race defect amplitude Ra at t = 0 [um], 0..500; 0 = healthy (the node's default)
+    defect_um: 5.0               # defect amplitude Ra at t = 0 [um], 0..500; 0 = healthy (the node's default)
+    defect_site: "inner_race"    # where the defect is: inner_race (the article's model) | ball (on one ball: it strikes a race twice per spin turn, 2 x BSF, and the cage carries it round, FTF); start-only
     defect_growth_um_per_s: 0.0  # defect growth [um/s], 0..100; 0 = fixed size
     sample_rate: 25600.0         # output sample rate [Hz], 1000..200000; start-up only
     batch_size: 2560             # samples per VibrationBatch, 64..16384 (2560 = 0.1 s, 10 KB)

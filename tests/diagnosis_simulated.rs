@@ -105,31 +105,41 @@ fn simulated_healthy_bearing_is_none() {
 /// perfectly periodic, a comb of discrete tones, which pre-whitening removes: then the
 /// pre-whitened path sees nothing (measured: on 10 s neither does the kurtogram band,
 /// and the diagnosis, rightly not trusting the raw path alone, is `none`).
+/// `duration_s` of the bearing_sim node's signal with its defaults but for `settings`,
+/// diagnosed.
+fn diagnose_sim(
+    settings: bearing_monitor::ros::sim_node::params::SimSettings,
+    duration_s: f64,
+) -> Diagnosis {
+    use bearing_monitor::ros::sim_node::shaft::simulate_along;
+    use bearing_monitor::ros::sim_node::{model_config, shaft_for};
+    let s = settings;
+    let bearing = Catalog::builtin().get(&s.bearing).unwrap();
+    let batches = (duration_s * s.sample_rate) as usize / s.batch_size;
+    let x: Vec<f64> = simulate_along(
+        bearing,
+        &model_config(&s),
+        shaft_for(&s).unwrap(),
+        (s.batch_size, batches),
+        |_| s.rpm,
+    )
+    .unwrap()
+    .into_iter()
+    .flat_map(|(samples, _)| samples)
+    .collect();
+    diagnose(&s.bearing, s.rpm, &x, s.sample_rate)
+}
+
 #[test]
 fn the_simulators_cage_slip_jitter_makes_the_impacts_survive_pre_whitening() {
     use bearing_monitor::ros::sim_node::params::SimSettings;
-    use bearing_monitor::ros::sim_node::shaft::simulate_along;
-    use bearing_monitor::ros::sim_node::{model_config, shaft_for};
     let run = |jitter: f64| {
         let s = SimSettings {
             defect_um: 5.0,
             cage_slip_jitter: jitter,
             ..SimSettings::default()
         };
-        let bearing = Catalog::builtin().get(&s.bearing).unwrap();
-        let batches = (4.0 * s.sample_rate) as usize / s.batch_size;
-        let x: Vec<f64> = simulate_along(
-            bearing,
-            &model_config(&s),
-            shaft_for(&s).unwrap(),
-            (s.batch_size, batches),
-            |_| s.rpm,
-        )
-        .unwrap()
-        .into_iter()
-        .flat_map(|(samples, _)| samples)
-        .collect();
-        diagnose(&s.bearing, s.rpm, &x, s.sample_rate)
+        diagnose_sim(s, 4.0)
     };
     let jittered = run(0.01);
     assert_eq!(jittered.fault, Fault::InnerRace);
@@ -144,4 +154,27 @@ fn the_simulators_cage_slip_jitter_makes_the_impacts_survive_pre_whitening() {
     assert_eq!(periodic.paths[0].verdict.fault, Fault::InnerRace);
     assert_eq!(periodic.paths[1].name, "M2 prewhitened");
     assert_eq!(periodic.paths[1].verdict.fault, Fault::None);
+}
+
+/// A defect on a ball (`defect_site: ball`, 10 um, the node's defaults otherwise: 50 N,
+/// 1 % cage slip), 4 s: the patch strikes a race twice per spin turn (2 x BSF) and the
+/// cage carries it through the load zone (FTF sidebands). Named ball, on every path, and
+/// no path names a race fault.
+#[test]
+fn a_simulated_ball_defect_is_named_ball() {
+    use bearing_monitor::model::DefectSite;
+    use bearing_monitor::ros::sim_node::params::SimSettings;
+    let d = diagnose_sim(
+        SimSettings {
+            defect_um: 10.0,
+            defect_site: DefectSite::Ball,
+            ..SimSettings::default()
+        },
+        4.0,
+    );
+    assert_eq!(d.fault, Fault::Ball);
+    assert!(
+        d.paths.iter().all(|p| p.verdict.fault == Fault::Ball),
+        "every path"
+    );
 }

@@ -198,6 +198,7 @@ proptest! {
             waves,
             extent,
             start_angle_rad: 0.3,
+            ..DefectSpec::with_amplitude(ra)
         });
         if housing {
             c.housing = Some(HousingParams::default());

@@ -147,8 +147,10 @@ pub fn family_lines(family: FaultFamily, orders: &FaultOrders, harmonics: u32) -
 /// - inner race: every multiple of f_r - FTF (= BPFI / Nb: one given ball meeting the
 ///   defect) and h x BPFI +- 1, 2 f_r;
 /// - outer race: every multiple of FTF (= BPFO / Nb: one given ball passing the defect);
-/// - ball: all 2 x BSF harmonics +- FTF, all odd BSF multiples, and the first
-///   `harmonics` multiples of FTF (the envelope's own cage-rate modulation);
+/// - ball: all 2 x BSF harmonics +- 1, 2 FTF (the load zone modulates the ball's impacts
+///   once per cage turn, and not sinusoidally, as it does a race defect's once per f_r),
+///   all odd BSF multiples, and the first `harmonics` multiples of FTF (the envelope's
+///   own cage-rate modulation);
 /// - cage: only its `harmonics` searched harmonics (a cage comb would cover BPFO).
 pub fn extended_comb(
     family: FaultFamily,
@@ -191,8 +193,7 @@ pub fn extended_comb(
             multiples(2.0 * orders.bsf, &mut out);
             let base = out.clone();
             for f in base {
-                out.push(f - orders.ftf * unit);
-                out.push(f + orders.ftf * unit);
+                out.extend([-2.0, -1.0, 1.0, 2.0].map(|m| f + m * orders.ftf * unit));
             }
             let mut k = 1.0;
             while k * orders.bsf * unit <= max_hz {
@@ -241,5 +242,21 @@ mod tests {
         assert!(family_lines(FaultFamily::OuterRace, &o, 4)
             .iter()
             .all(LineSpec::is_harmonic));
+    }
+
+    #[test]
+    fn a_ball_explains_its_harmonics_first_and_second_cage_sidebands() {
+        // the second FTF sideband of 2 x BSF is a ball's line (its impacts pass the load
+        // zone once per cage turn, not sinusoidally): on a simulated ball defect it sat
+        // 1.6 % above BPFI and was read as an inner-race fundamental
+        let o = FaultOrders::of(Catalog::builtin().get("SKF-6205").unwrap());
+        let comb = extended_comb(FaultFamily::Ball, &o, 1.0, 1.0, 20.0, 3);
+        let has = |order: f64| comb.iter().any(|&f| (f - order).abs() < 1e-12);
+        for k in [1.0, 2.0, 3.0] {
+            for m in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                assert!(has(k * 2.0 * o.bsf + m * o.ftf), "{k} x 2BSF {m:+} FTF");
+            }
+        }
+        assert!(!has(2.0 * o.bsf + 3.0 * o.ftf));
     }
 }

@@ -1,6 +1,9 @@
-//! The extended inner-race defect: a wavy patch of Nw wavelengths that turns with the
-//! inner race. Its depth h(psi) (positive = material removed) is subtracted from the
-//! inner contact deflection of the ball at angle psi from the defect centre.
+//! The extended defect: a wavy patch of Nw wavelengths. On the inner race (the article's)
+//! it turns with the race, and its depth h(psi) (positive = material removed) is
+//! subtracted from the inner contact deflection of the ball at angle psi from the defect
+//! centre. On a ball ([`DefectSite::Ball`]) it turns with the ball's spin: psi is then the
+//! angle on the ball from its nearer contact (inner or outer), so the patch strikes a race
+//! twice per spin turn (2 x BSF), and the ball carries it round at the cage speed.
 
 use super::error::{finite, non_negative, positive, ModelError};
 use crate::bearing::Bearing;
@@ -15,6 +18,17 @@ pub enum DefectProfile {
     Sine,
     /// Material loss only: h = Ra sin^2(pi Nw (psi + span/2) / span).
     Depression,
+}
+
+/// Where the defect is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DefectSite {
+    /// On the inner raceway (the article's model).
+    #[default]
+    InnerRace,
+    /// On ball 1's surface, on the great circle its spin traces.
+    Ball,
 }
 
 /// How long the defect is: either its wavelength on the raceway or its angular span
@@ -41,8 +55,12 @@ pub struct DefectSpec {
     #[serde(with = "serde_norway::with::singleton_map")]
     pub extent: DefectExtent,
     /// Angle of the defect centre at t = 0, in the bearing plane from +x towards
-    /// +y (the load direction) [rad].
+    /// +y (the load direction) [rad]; on a ball, its spin angle from the inner contact.
     pub start_angle_rad: f64,
+    /// Inner race (default) or ball. On a ball the extent is the same arc length as on the
+    /// inner raceway, measured on the ball (its span in spin angle must stay under pi).
+    #[serde(default)]
+    pub site: DefectSite,
 }
 
 /// A validated defect on a given bearing, ready for the right-hand side.
@@ -55,6 +73,8 @@ pub struct Defect {
     rate: f64,
     /// Centre angle at t = 0 [rad].
     pub start_angle_rad: f64,
+    /// Inner race or ball.
+    pub site: DefectSite,
     ball_spacing_rad: f64,
     inverse_ball_spacing: f64,
 }
@@ -101,12 +121,26 @@ impl Defect {
                 wavelength_mm: span * r_in / waves * 1e3,
             });
         }
+        // on a ball: the same arc length, in the ball's spin angle
+        let span = match spec.site {
+            DefectSite::InnerRace => span,
+            DefectSite::Ball => span * r_in / (0.5 * bearing.ball_diameter_m),
+        };
+        if spec.site == DefectSite::Ball && span >= PI {
+            return Err(ModelError::InvalidParameter {
+                name: "defect.span on the ball",
+                requirement:
+                    "below pi rad of the ball's spin (the patch would reach both contacts)",
+                value: span,
+            });
+        }
         Ok(Defect {
             profile: spec.profile,
             amplitude_m: spec.amplitude_m,
             half_span_rad: 0.5 * span,
             rate: PI * waves / span,
             start_angle_rad: spec.start_angle_rad.rem_euclid(TAU),
+            site: spec.site,
             ball_spacing_rad: spacing,
             inverse_ball_spacing: 1.0 / spacing,
         })
@@ -180,6 +214,7 @@ mod tests {
             waves: 3,
             extent,
             start_angle_rad: 0.0,
+            site: DefectSite::InnerRace,
         }
     }
 
@@ -226,5 +261,19 @@ mod tests {
         s.waves = 3;
         s.amplitude_m = -1e-6;
         assert!(Defect::new(&s, b).is_err());
+    }
+
+    #[test]
+    fn on_a_ball_the_arc_length_is_kept_and_half_a_turn_is_refused() {
+        let b = Catalog::builtin().get("SKF-6205").unwrap();
+        let mut s = spec(DefectExtent::WavelengthM(0.5e-3));
+        let race = Defect::new(&s, b).unwrap();
+        s.site = DefectSite::Ball;
+        let ball = Defect::new(&s, b).unwrap();
+        let arc = race.span_rad() * b.inner_raceway_radius_m();
+        assert!((ball.span_rad() * 0.5 * b.ball_diameter_m - arc).abs() < 1e-15);
+        s.extent = DefectExtent::WavelengthM(5e-3); // 15 mm of a 24.9 mm circumference
+        let err = Defect::new(&s, b).unwrap_err();
+        assert!(err.to_string().contains("ball"), "{err}");
     }
 }

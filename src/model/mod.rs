@@ -20,7 +20,12 @@
 //! may change speed (and load, defect) between blocks.
 //!
 //! **Defect** ([`defect`]): Nw waves of amplitude Ra over a span shorter than the ball
-//! spacing; profile `sine` (the article's) or `depression` (sin^2).
+//! spacing; profile `sine` (the article's) or `depression` (sin^2). On the inner race
+//! (the article's) or, ours, on ball 1 ([`DefectSite::Ball`]): the same arc length on the
+//! ball, placed by its spin angle (rolling on the inner race), so it deepens the inner
+//! contact and then the outer one, each once per spin turn (2 x BSF), while the cage
+//! carries it through the load zone (FTF). The reduced model's series contact takes
+//! either depth.
 //!
 //! **Integration** ([`integrate`]): fixed-step RK4, or adaptive Dormand-Prince 5(4) or
 //! RK4(3) (`rk43`) with per-component tolerances and dense output; the contact modes are
@@ -53,7 +58,7 @@ pub mod simulate;
 pub mod slip_jitter;
 
 pub use contact::{hertz_stiffness, ContactStiffness};
-pub use defect::{Defect, DefectExtent, DefectProfile, DefectSpec};
+pub use defect::{Defect, DefectExtent, DefectProfile, DefectSite, DefectSpec};
 pub use dynamics::static_eq_deflection as static_deflection_m;
 pub use dynamics::{ContactTotals, HousingParams, Observation};
 pub use error::{IntegrateError, ModelError};

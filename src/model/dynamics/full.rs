@@ -92,7 +92,7 @@ impl FullModel {
         let (acc, housing_dot) = rest.split_at_mut(n);
         let (rotor_acc, ball_acc) = acc.split_at_mut(2);
         let (s, c) = (tr.sin_cage, tr.cos_cage);
-        let (on_defect, depth) = (terms.on_defect, terms.depth_m);
+        let (on_defect, depth, outer_depth) = (terms.on_defect, terms.depth_m, terms.outer_depth_m);
         let centrifugal = self.half_pitch_m * d.kinematics.cage_rad_s * d.kinematics.cage_rad_s;
         let inv_mb = self.inverse_ball_mass;
         let g = self.half_gap_m;
@@ -104,7 +104,7 @@ impl FullModel {
         for (j, (((&(cj, sj), &zj), &vj), aj)) in balls.enumerate() {
             let h = if j == on_defect { depth } else { 0.0 };
             let a = u * cj + v * sj - zj - g - h;
-            let b = zj - g;
+            let b = zj - g - if j == on_defect { outer_depth } else { 0.0 };
             // Balls out of the load zone have an open inner contact: no square root.
             let q_in = if a > 0.0 {
                 self.k_in * a * a.sqrt()

@@ -4,7 +4,7 @@
 
 use super::sin_cos::sin_cos;
 use super::Drive;
-use crate::model::defect::Defect;
+use crate::model::defect::{Defect, DefectSite};
 use std::cell::Cell;
 use std::f64::consts::{PI, TAU};
 
@@ -19,12 +19,13 @@ pub struct Trig {
     pub cos_cage: f64,
 }
 
-/// Shaft and cage angles as accumulators: angle(t) = angle0 + rate (t - t0).
+/// Shaft, cage and ball-spin angles as accumulators: angle(t) = angle0 + rate (t - t0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
     t0: f64,
     shaft_angle0: f64,
     cage_angle0: f64,
+    spin_angle0: f64,
     /// Shaft speed omega_s [rad/s].
     pub shaft_rad_s: f64,
     /// Cage speed omega_c = slip x omega_s (1 - gamma) / 2 [rad/s].
@@ -32,6 +33,9 @@ pub struct Kinematics {
     gamma: f64,
     /// Cage speed / its kinematic (rolling without slip) value; 1 by default.
     cage_slip: f64,
+    /// Ball spin speed relative to the cage, rolling on the inner race:
+    /// (omega_s - omega_c) (1 - gamma) / gamma [rad/s] (2 pi BSF at no slip).
+    pub spin_rad_s: f64,
 }
 
 impl Kinematics {
@@ -41,10 +45,12 @@ impl Kinematics {
             t0: 0.0,
             shaft_angle0: 0.0,
             cage_angle0: 0.0,
+            spin_angle0: 0.0,
             shaft_rad_s: 0.0,
             cage_rad_s: 0.0,
             gamma,
             cage_slip: 1.0,
+            spin_rad_s: 0.0,
         };
         k.set_speed(0.0, rpm);
         k
@@ -58,6 +64,13 @@ impl Kinematics {
             self.shaft_angle0 + self.shaft_rad_s * dt,
             self.cage_angle0 + self.cage_rad_s * dt,
         )
+    }
+
+    /// Ball spin angle at `t`, relative to the cage [rad] (continuous across speed
+    /// changes, as the other two).
+    #[inline(always)]
+    pub fn spin_rad(&self, t: f64) -> f64 {
+        self.spin_angle0 + self.spin_rad_s * (t - self.t0)
     }
 
     /// Angles and their sines and cosines at `t`.
@@ -79,11 +92,18 @@ impl Kinematics {
     /// From `t` on, turn at `rpm` (angles stay continuous).
     pub fn set_speed(&mut self, t: f64, rpm: f64) {
         let (s, c) = self.angles(t);
+        let spin = self.spin_rad(t);
         self.t0 = t;
         self.shaft_angle0 = s.rem_euclid(TAU);
         self.cage_angle0 = c.rem_euclid(TAU);
+        self.spin_angle0 = spin.rem_euclid(TAU);
         self.shaft_rad_s = rpm / 60.0 * TAU;
         self.cage_rad_s = self.cage_slip * 0.5 * self.shaft_rad_s * (1.0 - self.gamma);
+        self.spin_rad_s = if self.gamma > 0.0 {
+            (self.shaft_rad_s - self.cage_rad_s) * (1.0 - self.gamma) / self.gamma
+        } else {
+            0.0
+        };
     }
 
     /// From `t` on, the cage turns at `slip` x its kinematic speed (angles stay
@@ -148,13 +168,37 @@ pub(crate) fn ball_on_defect(defect: Option<&Defect>, psi0: f64, balls: usize) -
     }
 }
 
+/// A defect on ball 0 at spin angle `spin` from its inner contact (wrapped into (-pi, pi]):
+/// ball 0 with the depth at its inner contact and at its outer contact (one of them 0;
+/// both when the patch is at neither contact).
+#[inline(always)]
+pub(crate) fn ball_defect_depths(d: &Defect, spin: f64) -> (usize, f64, f64) {
+    let (psi, outer) = if spin.abs() <= 0.5 * PI {
+        (spin, false)
+    } else {
+        (wrap_pi(spin - PI), true)
+    };
+    if psi.abs() > d.half_span_rad() {
+        return (usize::MAX, 0.0, 0.0);
+    }
+    let (s, c) = sin_cos(d.profile_argument(psi));
+    let h = d.depth_from_sin_cos(s, c);
+    if outer {
+        (0, 0.0, h)
+    } else {
+        (0, h, 0.0)
+    }
+}
+
 /// What the right-hand side needs from t alone: the angles with their sines and
-/// cosines, and the ball on the defect with the depth under it.
+/// cosines, and the ball on the defect with the depth under it at its inner contact
+/// (`depth_m`) and at its outer contact (`outer_depth_m`: a defect on a ball only).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct TimeTerms {
     pub trig: Trig,
     pub on_defect: usize,
     pub depth_m: f64,
+    pub outer_depth_m: f64,
 }
 
 /// The [`TimeTerms`] of the last time asked for: Runge-Kutta stages at equal times
@@ -175,18 +219,26 @@ impl TimeTermsMemo {
             }
         }
         let trig = drive.kinematics.trig(t);
-        let (on_defect, depth_m) = match &drive.defect {
-            Some(def) => ball_on_defect(
-                Some(def),
-                wrap_pi(trig.cage_rad - def.start_angle_rad - trig.shaft_rad),
-                balls,
+        let (on_defect, depth_m, outer_depth_m) = match &drive.defect {
+            Some(def) if def.site == DefectSite::Ball => ball_defect_depths(
+                def,
+                wrap_pi(drive.kinematics.spin_rad(t) - def.start_angle_rad),
             ),
-            None => (usize::MAX, 0.0),
+            Some(def) => {
+                let (j, h) = ball_on_defect(
+                    Some(def),
+                    wrap_pi(trig.cage_rad - def.start_angle_rad - trig.shaft_rad),
+                    balls,
+                );
+                (j, h, 0.0)
+            }
+            None => (usize::MAX, 0.0, 0.0),
         };
         let terms = TimeTerms {
             trig,
             on_defect,
             depth_m,
+            outer_depth_m,
         };
         self.last.set(Some((t, terms)));
         terms
@@ -201,6 +253,50 @@ impl TimeTermsMemo {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_ball_defect_meets_the_inner_and_the_outer_race_in_turn_at_twice_bsf() {
+        use crate::bearing::{fault_frequencies, Catalog};
+        use crate::model::DefectSpec;
+        let b = Catalog::builtin().get("SKF-6205").unwrap();
+        let spec = DefectSpec {
+            site: DefectSite::Ball,
+            ..DefectSpec::with_amplitude(5e-6)
+        };
+        let d = Defect::new(&spec, b).unwrap();
+        let mut k = Kinematics::new(1797.0, b.gamma());
+        let bsf = fault_frequencies(b, 1797.0 / 60.0).bsf_hz;
+        assert!((k.spin_rad_s / TAU / bsf - 1.0).abs() < 1e-12);
+        // contacts over 1 s, a speed change (angles continuous) half way
+        let (mut events, mut last) = (Vec::new(), 0);
+        for i in 0..200_000 {
+            let t = f64::from(i) * 5e-6;
+            if i == 100_000 {
+                k.set_speed(t, 1797.0);
+            }
+            let (j, inner, outer) = ball_defect_depths(&d, wrap_pi(k.spin_rad(t)));
+            let now = match (j, inner != 0.0, outer != 0.0) {
+                // off the patch, or where its profile crosses zero
+                (usize::MAX, false, false) | (0, false, false) => 0,
+                (0, true, false) => 1,
+                (0, false, true) => 2,
+                other => panic!("{other:?}"),
+            };
+            if now != 0 && now != last {
+                events.push(now);
+            }
+            if now != 0 {
+                last = now;
+            }
+        }
+        assert!(events.windows(2).all(|w| w[0] != w[1]), "{events:?}");
+        let per_race = events.len() as f64 / 2.0;
+        assert!(
+            (per_race - bsf).abs() <= 1.0,
+            "{} contacts, BSF {bsf}",
+            events.len()
+        );
+    }
 
     #[test]
     fn wrap_is_in_minus_pi_pi() {

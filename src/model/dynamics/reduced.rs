@@ -60,7 +60,8 @@ impl ReducedModel {
         let tr = terms.trig;
         let (x, yy, vx, vy) = (y[0], y[1], y[2], y[3]);
         let (s, c) = (tr.sin_cage, tr.cos_cage);
-        let (on_defect, depth) = (terms.on_defect, terms.depth_m);
+        // inner and outer contact in series: a depth at either shortens the approach
+        let (on_defect, depth) = (terms.on_defect, terms.depth_m + terms.outer_depth_m);
         // Work in the cage frame: u along ball 0, v 90 degrees ahead.
         let (u, v) = (x * c + yy * s, yy * c - x * s);
         let (mut fu, mut fv, mut total, mut max_q) = (0.0, 0.0, 0.0, 0.0_f64);

@@ -104,3 +104,41 @@ fn dopri5_output_accelerations_match_the_right_hand_side() {
     // Measured 8e-4: both are 4th-order approximations of the true acceleration.
     assert!(relative < 2e-3, "{relative:e}");
 }
+
+#[test]
+fn a_ball_defect_acts_at_its_inner_and_its_outer_contact_in_both_models() {
+    use crate::model::DefectSite;
+    use std::f64::consts::PI;
+    let b = Catalog::builtin().get("SKF-6205").unwrap();
+    for model in [ModelKind::Reduced, ModelKind::Full] {
+        let mut c = ModelConfig::at(1797.0, 200.0);
+        c.model = model;
+        let healthy = Simulation::new(b, &c).unwrap();
+        let spec = DefectSpec {
+            site: DefectSite::Ball,
+            ..DefectSpec::with_amplitude(5e-6)
+        };
+        c.defect = Some(spec);
+        let sim = Simulation::new(b, &c).unwrap();
+        let y = healthy.state().to_vec();
+        let (mut with, mut without) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+        let kinematics = &sim.dynamics().drive().kinematics;
+        let (mut at_inner, mut at_outer) = (false, false);
+        for i in 0..100_000 {
+            let t = f64::from(i) * 1e-5;
+            sim.dynamics().rhs(t, &y, &mut with);
+            healthy.dynamics().rhs(t, &y, &mut without);
+            if with != without {
+                // the patch's spin angle from the inner contact
+                let spin = (kinematics.spin_rad(t) - spec.start_angle_rad).rem_euclid(2.0 * PI);
+                let outer = (spin - PI).abs() < 0.5 * PI;
+                at_outer |= outer;
+                at_inner |= !outer;
+            }
+        }
+        assert!(
+            at_inner && at_outer,
+            "{model:?}: inner {at_inner}, outer {at_outer}"
+        );
+    }
+}

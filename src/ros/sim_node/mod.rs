@@ -39,8 +39,16 @@ pub fn model_config(s: &SimSettings) -> ModelConfig {
     c.output.sample_rate_hz = s.sample_rate;
     c.sensor_noise.rms_m_s2 = s.noise_rms_m_s2;
     c.sensor_noise.seed = s.seed;
-    c.defect = (s.defect_um > 0.0).then(|| DefectSpec::with_amplitude(s.defect_um * 1e-6));
+    c.defect = defect_spec(s, s.defect_um);
     c
+}
+
+/// The defect of `s` at amplitude `defect_um` (`None` at 0: healthy).
+pub fn defect_spec(s: &SimSettings, defect_um: f64) -> Option<DefectSpec> {
+    (defect_um > 0.0).then(|| DefectSpec {
+        site: s.defect_site,
+        ..DefectSpec::with_amplitude(defect_um * 1e-6)
+    })
 }
 
 /// The simulated shaft of `s`: its tachometer and its cage slip jitter (seeded from
@@ -108,8 +116,7 @@ pub fn run(ros: &RosArgs, domain_id: u16, duration_s: f64) -> anyhow::Result<()>
             sim.set_radial_load_n(s.load_n).ok();
             let defect = defect_um_at(t_sim, s.defect_um, s.defect_growth_um_per_s);
             if (defect - defect_now).abs() > 0.01 * defect_now.max(1e-3) {
-                let spec = (defect > 0.0).then(|| DefectSpec::with_amplitude(defect * 1e-6));
-                sim.set_defect(spec.as_ref())?;
+                sim.set_defect(defect_spec(&s, defect).as_ref())?;
                 defect_now = defect;
             }
             let n = s.batch_size;

@@ -3,6 +3,7 @@
 use ros2_client::ParameterValue;
 
 use super::profile::SpeedProfile;
+use crate::model::DefectSite;
 use crate::ros::node::{catalog_bearing, range, NodeSettings};
 
 /// Every parameter with its default.
@@ -16,6 +17,7 @@ pub fn declared() -> Vec<(&'static str, ParameterValue)> {
         ("profile_period_s", Double(10.0)),
         ("load_n", Double(50.0)),
         ("defect_um", Double(0.0)),
+        ("defect_site", Str("inner_race".into())),
         ("defect_growth_um_per_s", Double(0.0)),
         ("sample_rate", Double(25_600.0)),
         ("batch_size", Integer(2560)),
@@ -41,6 +43,7 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("load_n", Double(v)) => range(name, *v, 1e-3, 1e6),
         ("defect_um", Double(v)) => range(name, *v, 0.0, 500.0),
         ("defect_growth_um_per_s", Double(v)) => range(name, *v, 0.0, 100.0),
+        ("defect_site", Str(s)) => parse_site(s).map(|_| ()),
         ("sample_rate", Double(v)) => range(name, *v, 1000.0, 200_000.0),
         ("batch_size", Integer(n)) if !(64..=16_384).contains(n) => {
             Err(format!("batch_size must be 64..=16384 samples, got {n}"))
@@ -54,6 +57,15 @@ pub fn validate(name: &str, value: &ParameterValue) -> Result<(), String> {
         ("cage_slip_jitter", Double(v)) => range(name, *v, 0.0, 0.1),
         ("cage_slip_correlation_s", Double(v)) => range(name, *v, 1e-3, 100.0),
         _ => Ok(()),
+    }
+}
+
+/// `inner_race` or `ball`.
+pub fn parse_site(s: &str) -> Result<DefectSite, String> {
+    match s {
+        "inner_race" => Ok(DefectSite::InnerRace),
+        "ball" => Ok(DefectSite::Ball),
+        _ => Err(format!("defect_site must be inner_race or ball, got {s:?}")),
     }
 }
 
@@ -76,6 +88,8 @@ pub struct SimSettings {
     pub defect_um: f64,
     /// Defect growth [um/s].
     pub defect_growth_um_per_s: f64,
+    /// Where the defect is: the inner race or a ball.
+    pub defect_site: DefectSite,
     /// Sample rate [Hz] (start-up only).
     pub sample_rate: f64,
     /// Samples per VibrationBatch.
@@ -109,6 +123,7 @@ impl Default for SimSettings {
             load_n: 1.0,
             defect_um: 0.0,
             defect_growth_um_per_s: 0.0,
+            defect_site: DefectSite::InnerRace,
             sample_rate: 1.0,
             batch_size: 64,
             seed: 0,
@@ -143,6 +158,11 @@ impl NodeSettings for SimSettings {
             ("load_n", Double(v)) => self.load_n = *v,
             ("defect_um", Double(v)) => self.defect_um = *v,
             ("defect_growth_um_per_s", Double(v)) => self.defect_growth_um_per_s = *v,
+            ("defect_site", Str(s)) => {
+                if let Ok(site) = parse_site(s) {
+                    self.defect_site = site;
+                }
+            }
             ("sample_rate", Double(v)) => self.sample_rate = *v,
             ("batch_size", Integer(n)) => self.batch_size = (*n).max(64) as usize,
             ("seed", Integer(n)) => self.seed = (*n).max(0) as u64,
@@ -161,8 +181,9 @@ impl NodeSettings for SimSettings {
 }
 
 /// Parameters fixed at start-up: a set to another value is refused.
-pub const START_ONLY: [&str; 5] = [
+pub const START_ONLY: [&str; 6] = [
     "bearing",
+    "defect_site",
     "sample_rate",
     "seed",
     "noise_rms_m_s2",
@@ -186,6 +207,7 @@ mod tests {
             ("cage_slip_jitter", Double(0.2)),
             ("cage_slip_jitter", Double(-0.01)),
             ("cage_slip_correlation_s", Double(0.0)),
+            ("defect_site", Str("outer_race".into())),
             ("defect_um", Double(-1.0)),
             ("batch_size", Integer(10)),
         ] {
