@@ -91,27 +91,37 @@ impl Kinematics {
 
     /// From `t` on, turn at `rpm` (angles stay continuous).
     pub fn set_speed(&mut self, t: f64, rpm: f64) {
+        self.rebase(t);
+        self.shaft_rad_s = rpm / 60.0 * TAU;
+        self.set_dependent_rates();
+    }
+
+    /// From `t` on, the cage turns at `slip` x its kinematic speed (angles stay
+    /// continuous; later speed changes keep the slip).
+    pub fn set_cage_slip(&mut self, t: f64, slip: f64) {
+        self.rebase(t);
+        self.cage_slip = slip;
+        self.set_dependent_rates();
+    }
+
+    /// Move the accumulators' origin to `t` (each angle wrapped into [0, 2 pi)).
+    fn rebase(&mut self, t: f64) {
         let (s, c) = self.angles(t);
         let spin = self.spin_rad(t);
         self.t0 = t;
         self.shaft_angle0 = s.rem_euclid(TAU);
         self.cage_angle0 = c.rem_euclid(TAU);
         self.spin_angle0 = spin.rem_euclid(TAU);
-        self.shaft_rad_s = rpm / 60.0 * TAU;
+    }
+
+    /// The cage and spin speeds from the shaft speed and the cage slip.
+    fn set_dependent_rates(&mut self) {
         self.cage_rad_s = self.cage_slip * 0.5 * self.shaft_rad_s * (1.0 - self.gamma);
         self.spin_rad_s = if self.gamma > 0.0 {
             (self.shaft_rad_s - self.cage_rad_s) * (1.0 - self.gamma) / self.gamma
         } else {
             0.0
         };
-    }
-
-    /// From `t` on, the cage turns at `slip` x its kinematic speed (angles stay
-    /// continuous; later speed changes keep the slip).
-    pub fn set_cage_slip(&mut self, t: f64, slip: f64) {
-        let rpm = self.shaft_rad_s / TAU * 60.0;
-        self.cage_slip = slip;
-        self.set_speed(t, rpm);
     }
 }
 
